@@ -86,11 +86,12 @@ def _walk(args) -> int:
     out = Path(args.out or "results/walk")
     model = Model(subject)
     compiled = compile_model(model)
-    pattern = fit_to_subject(measured, model, params.contact.k)
+    pattern = fit_to_subject(measured, model, params.contact.k, balance=not args.no_balance)
     x0 = initial_state(pattern, model, params.contact.k)
     result = simulate(compiled, x0, params, pattern, args.duration, settings,
                       progress=not args.quiet, stop=Fall())
     walk = summary(result, pattern)
+    walk["pattern_balance"] = pattern.provenance.get("balance")
     weight = subject.segment_mass * GRAVITY
     write_results(result, out, model.biomod, extra={"walk": walk},
                   figures={"grf.png": grf_figure(result, weight),
@@ -201,6 +202,8 @@ def parser() -> argparse.ArgumentParser:
     walk.add_argument("--out", help="results folder (default results/walk)")
     walk.add_argument("--support", help="supporting components to switch on from outside, "
                       "e.g. x,y,z,yaw,pitch,roll (default: only y)")
+    walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
+                      "without the trunk roll correction that centres the needed COP (balance.py)")
     _integrator_options(walk)
     walk.set_defaults(func=_walk)
 

@@ -8,12 +8,13 @@ that its lowest contact point has the static penetration.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from .balance import balance_roll
 from .body.biomod import GRAVITY
 from .body.skeleton import N_Q, index
 from .control.stabilisers import Stabilisers
@@ -33,6 +34,7 @@ SWING_WEIGHT = 0.05   # weight of the neutral (zero) inversion in swing against 
 # Gains of the default walk that `gaitsim tune` may change: name -> (default, low, high).
 TUNABLE = {
     "delta": (2.0, 0.1, 20.0),                 # yaw, the paper's delta [rad/rad]
+    "psi_y": (6e3, 5e2, 5e4), "eta_y": (600.0, 50.0, 5e3),          # lateral supporting force
     "psi_z": (2e4, 2e3, 2e5), "eta_z": (2e3, 2e2, 2e4),            # virtual vertical support
     "psi_pitch": (2e3, 2e2, 2e4), "eta_pitch": (200.0, 20.0, 2e3),  # virtual pitch support
     "psi_roll": (2e3, 2e2, 2e4), "eta_roll": (200.0, 20.0, 2e3),    # virtual roll support
@@ -59,7 +61,7 @@ def walk_parameters(gains: dict[str, float]) -> ModelParameters:
     """
     g = {k: v[0] for k, v in TUNABLE.items()} | gains
     support = SupportingWrench({
-        "x": ForceGains(on=False), "y": ForceGains(on=True),
+        "x": ForceGains(on=False), "y": ForceGains(psi=g["psi_y"], eta=g["eta_y"], on=True),
         "z": ForceGains(psi=g["psi_z"], eta=g["eta_z"], on=False, virtual=True),
         "yaw": TorqueGains(on=False),
         "pitch": TorqueGains(psi=g["psi_pitch"], eta=g["eta_pitch"], on=False, virtual=True),
@@ -85,30 +87,44 @@ def static_penetration(model: Model, k: float) -> float:
     return model.subject.segment_mass * GRAVITY / (N_POINTS / 2 * k)
 
 
-def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 200):
-    """The pattern made to fit this model: feet flat, trunk at the right height.
+def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 200,
+                   balance: bool = True) -> GaitPattern:
+    """The pattern made to fit this model: feet flat, trunk balanced and at the right height.
 
     Measurements have no ankle inversion (a neutral pattern), but a sole tilted by the pelvis
     roll and hip adduction stands on its edge: the inversion pattern becomes the angle that keeps
-    the sole level across.  Measured trunk heights belong to another person's legs: the height
-    is shifted so that, on average over a stride, the lowest contact point has the static
-    penetration.
+    the sole level across.  With ``balance`` the trunk's roll is corrected so that the centre of
+    pressure the motion needs in single support lies under the stance foot (balance.py; the
+    report goes into the provenance under "balance").  Measured trunk heights belong to another
+    person's legs: the height is shifted so that, on average over a stride, the lowest contact
+    point has the static penetration.
     """
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
+    heights = contact_heights(model)
+    fitted = _levelled(pattern, heights, t)
+    if balance:
+        balanced, report = balance_roll(fitted, model, samples)
+        provenance = {**pattern.provenance, "balance": asdict(report)}
+        fitted = _levelled(GaitPattern(pattern.period, balanced.coefficients, provenance,
+                                       pattern.residuals), heights, t)
+    coefficients = fitted.coefficients.copy()
+    lowest = np.array([float(ca.mmin(heights(qi))) for qi in fitted.value(t)])
+    coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
+    return GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
+
+
+def _levelled(pattern: GaitPattern, heights: ca.Function, t: np.ndarray) -> GaitPattern:
+    """The pattern with the inversion that levels the sole across in stance (zero in swing)."""
     coefficients = pattern.coefficients.copy()
     q = pattern.value(t)
-    heights = contact_heights(model)
     low = np.array([float(ca.mmin(heights(qi)[:N_POINTS // 2])) for qi in q])
     stance = low < np.min(low) + STANCE_HEIGHT  # the right foot on (or near) the ground
-    inversion = np.zeros(samples)
+    inversion = np.zeros(len(t))
     inversion[stance] = [_level_inversion(heights, qi) for qi in q[stance]]
     right = fit_series(t, inversion, pattern.period, pattern.harmonics, "ankle_inversion_r",
                        weights=np.where(stance, 1.0, SWING_WEIGHT))
     coefficients[index("ankle_inversion_r")] = right
     coefficients[index("ankle_inversion_l")] = half_stride_later(right)
-    fitted = GaitPattern(pattern.period, coefficients, pattern.provenance, pattern.residuals)
-    lowest = np.array([float(ca.mmin(heights(qi))) for qi in fitted.value(t)])
-    coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
     return GaitPattern(pattern.period, coefficients, pattern.provenance, pattern.residuals)
 
 

@@ -77,4 +77,9 @@ def format_summary(s: dict) -> str:
         "supporting effort (RMS / peak): " + ", ".join(
             f"{c} {v['rms']:.1f}/{v['peak']:.1f}" for c, v in s["supporting_effort"].items()),
     ]
+    if s.get("pattern_balance"):
+        b = s["pattern_balance"]
+        lines.append(f"pattern balanced: the lateral centre of pressure it needs in single support "
+                     f"is {1000 * b['misfit_rms_after']:.1f} mm RMS off the stance foot's midline "
+                     f"(measured pattern: {1000 * b['misfit_rms_before']:.0f} mm)")
     return "\n".join(lines)

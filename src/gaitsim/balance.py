@@ -1,0 +1,140 @@
+"""The pattern's balance on this model: where its motion needs the centre of pressure, and a
+trunk roll correction that puts it on the stance foot.
+
+In single support the ground is the only external force, so the pattern's motion alone fixes
+the ground reaction: F = m (a_c + g e_z) and dH_c/dt = (p - c) x F + M_z e_z, with H_c the
+angular momentum about the centre of mass c and p the centre of pressure on the ground z = 0.
+The x component gives the lateral centre of pressure the motion needs,
+
+    p_y = c_y + (dH_c,x/dt - c_z F_y) / F_z.
+
+A measured motion played on another body (here: no lumbar bending, no arms, the paper's
+frustum masses) asks for a p_y that swings far outside the stance foot, which only a lateral
+supporting force can give.  `balance_roll` adds odd harmonics to the lower trunk's roll, with
+the opposite change on both hip adductions so that the thighs keep their orientation (legs and
+feet move as before, the trunk leans), chosen by regularised least squares so that p_y stays on
+the stance foot's midline during single support.  Left-right symmetry is kept: odd roll
+harmonics change sign every step, as the hip corrections do from one leg to the other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .body.biomod import GRAVITY
+from .body.skeleton import N_Q, index
+from .dynamics import N_POINTS, Model
+from .patterns.pattern import GaitPattern, derivative, fourier_targets
+
+ROLL_HARMONICS = (1, 3, 5, 7)  # odd: roll changes sign every step (patterns/symmetry.py)
+REGULARISATION = 0.3   # m/rad: weight of the correction's size against the COP misfit
+STANCE_HEIGHT = 0.01   # m: a foot this close to its lowest point is on the ground
+ITERATIONS = 5         # Gauss-Newton steps; the misfit is nearly linear in the correction
+CHANGED = {"lower_trunk_roll": 1.0, "hip_adduction_r": -1.0, "hip_adduction_l": 1.0}
+
+
+@dataclass(frozen=True)
+class Balance:
+    """The needed lateral centre of pressure against the stance foot's midline in single
+    support, RMS and largest [m], before and after; the roll amplitude added per odd harmonic
+    [rad]."""
+
+    misfit_rms_before: float
+    misfit_max_before: float
+    misfit_rms_after: float
+    misfit_max_after: float
+    roll_added: dict[int, float]
+
+
+def momentum_function(model: Model) -> ca.Function:
+    """(q, qdot, qddot) -> centre of mass c (3), its acceleration (3), dH_c/dt (3) and the
+    contact points (3 x 10): the whole-body momentum of one instant."""
+    q, qdot, qddot = (ca.MX.sym(n, N_Q) for n in ("q", "qdot", "qddot"))
+    b = model.biorbd
+    h = b.angularMomentum(q, qdot).to_mx()
+    h_rate = ca.jtimes(h, q, qdot) + ca.jtimes(h, qdot, qddot)
+    points = ca.horzcat(*[m.to_mx() for m in b.markers(q)][:N_POINTS])
+    return ca.Function("momentum", [q, qdot, qddot],
+                       [b.CoM(q).to_mx(), b.CoMddot(q, qdot, qddot).to_mx(), h_rate, points])
+
+
+def required_cop_y(com, com_acc, h_rate, mass: float):
+    """Lateral centre of pressure [m] of a motion the ground carries alone (columns are
+    instants; numpy or CasADi)."""
+    f_y, f_z = mass * com_acc[1, :], mass * (com_acc[2, :] + GRAVITY)
+    return com[1, :] + (h_rate[0, :] - com[2, :] * f_y) / f_z
+
+
+def balance_roll(pattern: GaitPattern, model: Model, samples: int = 200
+                 ) -> tuple[GaitPattern, Balance]:
+    """The pattern with the roll correction that centres the needed COP under the foot."""
+    t = np.linspace(0.0, pattern.period, samples, endpoint=False)
+    momentum = momentum_function(model).expand().map(samples)
+    mass = float(ca.Function("mass", [], [model.biorbd.mass().to_mx()])()["o0"])
+    x = ca.MX.sym("x", 2 * len(ROLL_HARMONICS))
+    misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern), pattern.period, t,
+                     momentum, mass)
+    single = _right_single_support(momentum, pattern, t)
+    residual = ca.vertcat(misfit[single], REGULARISATION * x)
+    step = ca.Function("balance", [x], [residual, ca.jacobian(residual, x)])
+    value = np.zeros(x.numel())
+    before = np.array(step(value)[0]).ravel()[:len(single)]
+    for _ in range(ITERATIONS):
+        r, jac = (np.array(v) for v in step(value))
+        value -= np.linalg.lstsq(jac, r.ravel(), rcond=None)[0]
+    after = np.array(step(value)[0]).ravel()[:len(single)]
+    added = {h: float(np.hypot(value[2 * k], value[2 * k + 1]))
+             for k, h in enumerate(ROLL_HARMONICS)}
+    report = Balance(_rms(before), float(np.max(np.abs(before))), _rms(after),
+                     float(np.max(np.abs(after))), added)
+    coefficients = pattern.coefficients + np.array(_correction(ca.DM(value), pattern))
+    return GaitPattern(pattern.period, coefficients, pattern.provenance,
+                       pattern.residuals), report
+
+
+def _correction(x, pattern: GaitPattern):
+    """Coefficient change (21 x (2 + 2N)) for roll harmonics x = [a_1, b_1, a_3, b_3, ...]."""
+    n = pattern.harmonics
+    out = ca.MX.zeros(*pattern.coefficients.shape) if isinstance(x, ca.MX) else ca.DM.zeros(
+        *pattern.coefficients.shape)
+    for k, h in enumerate(ROLL_HARMONICS):
+        if h > n:
+            continue
+        for name, sign in CHANGED.items():
+            out[index(name), 1 + h] += sign * x[2 * k]
+            out[index(name), 1 + n + h] += sign * x[2 * k + 1]
+    return out
+
+
+def _bases(period: float, t: np.ndarray, n_columns: int) -> tuple[np.ndarray, ...]:
+    """Value, rate and acceleration of each Fourier basis function at times t (columns x t)."""
+    eye = np.eye(n_columns)
+    value, rate = fourier_targets(t, period, eye)
+    acceleration = fourier_targets(t, period, derivative(eye, period))[1]
+    return value.T, rate.T, acceleration.T
+
+
+def _misfit(coefficients, period: float, t: np.ndarray, momentum: ca.Function, mass: float):
+    """Needed lateral COP minus the right foot's midline, per instant (column)."""
+    value, rate, acceleration = _bases(period, t, coefficients.shape[1])
+    com, com_acc, h_rate, points = momentum(coefficients @ value, coefficients @ rate,
+                                            coefficients @ acceleration)
+    lateral = ca.reshape(points[1, :], N_POINTS, len(t))
+    midline = ca.sum1(lateral[:N_POINTS // 2, :]) / (N_POINTS // 2)
+    return (required_cop_y(com, com_acc, h_rate, mass) - midline).T
+
+
+def _right_single_support(momentum: ca.Function, pattern: GaitPattern, t: np.ndarray):
+    """Indices of the instants when only the right foot is on the ground in the pattern."""
+    q = pattern.value(t).T
+    heights = np.array(momentum(q, q * 0, q * 0)[3])[2].reshape(len(t), N_POINTS)
+    right, left = heights[:, :N_POINTS // 2].min(1), heights[:, N_POINTS // 2:].min(1)
+    on_r, on_l = right < right.min() + STANCE_HEIGHT, left < left.min() + STANCE_HEIGHT
+    return [int(i) for i in np.flatnonzero(on_r & ~on_l)]
+
+
+def _rms(values: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(values))))

@@ -1,0 +1,83 @@
+"""The pattern's balance: the whole-body momentum law against simulated contact forces, and
+the roll correction that puts the needed centre of pressure under the stance foot."""
+
+import numpy as np
+import pytest
+
+from gaitsim.balance import balance_roll, momentum_function, required_cop_y
+from gaitsim.body.biomod import GRAVITY
+from gaitsim.body.skeleton import index
+from gaitsim.control.support import SupportingWrench
+from gaitsim.patterns import default_pattern
+from gaitsim.patterns.symmetry import half_stride_later
+from gaitsim.simulate import ModelParameters, simulate
+from gaitsim.walking import fit_to_subject, initial_state
+
+
+@pytest.fixture(scope="module")
+def ground_only(compiled):
+    """0.4 s of a walk start with every support off: the ground is the only external force."""
+    model = compiled.model
+    params = ModelParameters(support=SupportingWrench.off())
+    pattern = fit_to_subject(default_pattern(), model, params.contact.k, balance=False)
+    x0 = initial_state(pattern, model, params.contact.k)
+    return simulate(compiled, x0, params, pattern, 0.4, progress=False)
+
+
+def test_momentum_law_matches_the_contact_forces(compiled, ground_only):
+    """m (a_c + g) = sum F_i and dH_c/dt = sum (p_i - c) x F_i at every sample."""
+    r = ground_only
+    mass = compiled.model.subject.segment_mass
+    com, acc, h_rate, points = (np.array(v) for v in momentum_function(compiled.model).map(
+        len(r.t))(r.q.T, r.qdot.T, r.qddot.T))
+    forces = r.point_forces.sum(axis=1).T
+    assert np.abs(mass * (acc + [[0.0], [0.0], [GRAVITY]]) - forces).max() < 1e-6 * mass * GRAVITY
+    arms = r.point_positions - com.T[:, None, :]
+    moments = np.cross(arms, r.point_forces).sum(axis=1).T
+    assert np.abs(h_rate - moments).max() < 1e-6 * mass * GRAVITY
+    assert np.allclose(points.reshape(3, len(r.t), -1).transpose(1, 2, 0), r.point_positions,
+                       atol=1e-12)
+
+
+def test_needed_cop_is_the_contact_cop(compiled, ground_only):
+    """With the ground carrying all, the needed COP is the forces' own COP, up to the term
+    of lateral forces acting below z = 0 (the penetration)."""
+    r = ground_only
+    com, acc, h_rate, _ = (np.array(v) for v in momentum_function(compiled.model).map(
+        len(r.t))(r.q.T, r.qdot.T, r.qddot.T))
+    needed = required_cop_y(com, acc, h_rate, compiled.model.subject.segment_mass)
+    f, p = r.point_forces, r.point_positions
+    fz = f[:, :, 2].sum(axis=1)
+    loaded = fz > 100.0
+    cop = (f[:, :, 2] * p[:, :, 1]).sum(axis=1) / fz
+    below = (f[:, :, 1] * p[:, :, 2]).sum(axis=1) / fz
+    assert loaded.sum() > 100
+    assert np.abs(needed - (cop - below))[loaded].max() < 1e-7
+
+
+@pytest.fixture(scope="module")
+def balanced(compiled):
+    model = compiled.model
+    fitted = fit_to_subject(default_pattern(), model, 1.5e4, balance=False)
+    return fitted, *balance_roll(fitted, model)
+
+
+def test_balance_centres_the_needed_cop(balanced):
+    _, _, report = balanced
+    assert report.misfit_rms_before > 0.1       # the measured motion on this body: 0.14 m
+    assert report.misfit_rms_after < 0.01       # on the foot's midline within 1 cm
+    assert report.misfit_max_after < 0.03       # never past the foot's edge (about 3 cm)
+    assert max(report.roll_added.values()) < np.radians(5.0)
+
+
+def test_balance_keeps_the_symmetry(balanced):
+    before, after, _ = balanced
+    c = after.coefficients
+    n = after.harmonics
+    assert np.allclose(c[index("hip_adduction_l")], half_stride_later(c[index("hip_adduction_r")]))
+    roll = c[index("lower_trunk_roll")]
+    even = [1 + h for h in range(2, n + 1, 2)] + [1 + n + h for h in range(2, n + 1, 2)]
+    assert np.all(roll[even] == 0.0) and roll[0] == 0.0
+    changed = {index(name) for name in ("lower_trunk_roll", "hip_adduction_r", "hip_adduction_l")}
+    others = [i for i in range(c.shape[0]) if i not in changed]
+    assert np.array_equal(c[others], before.coefficients[others])
