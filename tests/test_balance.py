@@ -1,10 +1,10 @@
 """The pattern's balance: the whole-body momentum law against simulated contact forces, and
-the roll correction that puts the needed centre of pressure under the stance foot."""
+the sway correction that puts the needed centre of pressure under the stance foot."""
 
 import numpy as np
 import pytest
 
-from gaitsim.balance import balance_roll, momentum_function, required_cop_y
+from gaitsim.balance import balance_sway, momentum_function, required_cop_y
 from gaitsim.body.biomod import GRAVITY
 from gaitsim.body.skeleton import index
 from gaitsim.control.support import SupportingWrench
@@ -59,7 +59,7 @@ def test_needed_cop_is_the_contact_cop(compiled, ground_only):
 def balanced(compiled):
     model = compiled.model
     fitted = fit_to_subject(default_pattern(), model, 1.5e4, balance=False)
-    return fitted, *balance_roll(fitted, model)
+    return fitted, *balance_sway(fitted, model)
 
 
 def test_balance_centres_the_needed_cop(balanced):
@@ -67,7 +67,7 @@ def test_balance_centres_the_needed_cop(balanced):
     assert report.misfit_rms_before > 0.1       # the measured motion on this body: 0.14 m
     assert report.misfit_rms_after < 0.01       # on the foot's midline within 1 cm
     assert report.misfit_max_after < 0.03       # never past the foot's edge (about 3 cm)
-    assert max(report.roll_added.values()) < np.radians(5.0)
+    assert max(report.sway_added.values()) < 0.03       # m: a sway change, not a new gait
 
 
 def test_balance_keeps_the_symmetry(balanced):
@@ -75,9 +75,19 @@ def test_balance_keeps_the_symmetry(balanced):
     c = after.coefficients
     n = after.harmonics
     assert np.allclose(c[index("hip_adduction_l")], half_stride_later(c[index("hip_adduction_r")]))
-    roll = c[index("lower_trunk_roll")]
+    sway = c[index("lower_trunk_ty")]
     even = [1 + h for h in range(2, n + 1, 2)] + [1 + n + h for h in range(2, n + 1, 2)]
-    assert np.all(roll[even] == 0.0) and roll[0] == 0.0
-    changed = {index(name) for name in ("lower_trunk_roll", "hip_adduction_r", "hip_adduction_l")}
+    assert np.all(sway[even] == 0.0) and sway[0] == 0.0
+    changed = {index(name) for name in ("lower_trunk_ty", "hip_adduction_r", "hip_adduction_l")}
     others = [i for i in range(c.shape[0]) if i not in changed]
     assert np.array_equal(c[others], before.coefficients[others])
+
+
+def test_balance_keeps_the_footprints(compiled, balanced):
+    """The trunk sways over the same footprints: the contact points move by millimetres."""
+    before, after, _ = balanced
+    t = np.linspace(0.0, before.period, 50, endpoint=False)
+    points = momentum_function(compiled.model).map(len(t))
+    where = [np.array(points(p.value(t).T, 0 * p.value(t).T, 0 * p.value(t).T)[3])
+             for p in (before, after)]
+    assert np.abs(where[1] - where[0]).max() < 0.006

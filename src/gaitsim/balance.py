@@ -1,5 +1,5 @@
 """The pattern's balance on this model: where its motion needs the centre of pressure, and a
-trunk roll correction that puts it on the stance foot.
+lateral sway correction that puts it on the stance foot.
 
 In single support the ground is the only external force, so the pattern's motion alone fixes
 the ground reaction: F = m (a_c + g e_z) and dH_c/dt = (p - c) x F + M_z e_z, with H_c the
@@ -10,11 +10,12 @@ The x component gives the lateral centre of pressure the motion needs,
 
 A measured motion played on another body (here: no lumbar bending, no arms, the paper's
 frustum masses) asks for a p_y that swings far outside the stance foot, which only a lateral
-supporting force can give.  `balance_roll` adds odd harmonics to the lower trunk's roll, with
-the opposite change on both hip adductions so that the thighs keep their orientation (legs and
-feet move as before, the trunk leans), chosen by regularised least squares so that p_y stays on
-the stance foot's midline during single support.  Left-right symmetry is kept: odd roll
-harmonics change sign every step, as the hip corrections do from one leg to the other.
+supporting force can give.  `balance_sway` adds odd harmonics to the lower trunk's lateral
+position, with the hip adductions changed by -/+ dy / L (L thigh plus shank) so that the feet
+stay where they were: the trunk sways a little differently over the same footprints.  The
+harmonics are chosen by regularised least squares so that p_y lies on the stance foot's midline
+during single support.  Left-right symmetry is kept: odd harmonics change sign every step, as
+the hip corrections do from one leg to the other.
 """
 
 from __future__ import annotations
@@ -29,24 +30,31 @@ from .body.skeleton import N_Q, index
 from .dynamics import N_POINTS, Model
 from .patterns.pattern import GaitPattern, derivative, fourier_targets
 
-ROLL_HARMONICS = (1, 3, 5, 7)  # odd: roll changes sign every step (patterns/symmetry.py)
-REGULARISATION = 0.3   # m/rad: weight of the correction's size against the COP misfit
+HARMONICS = (1, 3, 5, 7)  # odd: lateral position changes sign every step (patterns/symmetry.py)
+REGULARISATION = 0.3   # weight of the sway added [m] against the COP misfit [m]
 STANCE_HEIGHT = 0.01   # m: a foot this close to its lowest point is on the ground
 ITERATIONS = 5         # Gauss-Newton steps; the misfit is nearly linear in the correction
-CHANGED = {"lower_trunk_roll": 1.0, "hip_adduction_r": -1.0, "hip_adduction_l": 1.0}
+
+
+def changed(model: Model) -> dict[str, float]:
+    """Rows the correction moves, per metre of sway: the trunk, and both hips so that the feet
+    stay put (the right foot moves to -y relative to the pelvis by less adduction, the left
+    by more)."""
+    leg = model.subject.segments["thigh"].length + model.subject.segments["shank"].length
+    return {"lower_trunk_ty": 1.0, "hip_adduction_r": -1.0 / leg, "hip_adduction_l": 1.0 / leg}
 
 
 @dataclass(frozen=True)
 class Balance:
     """The needed lateral centre of pressure against the stance foot's midline in single
-    support, RMS and largest [m], before and after; the roll amplitude added per odd harmonic
-    [rad]."""
+    support, RMS and largest [m], before and after; the sway amplitude added per odd
+    harmonic [m]."""
 
     misfit_rms_before: float
     misfit_max_before: float
     misfit_rms_after: float
     misfit_max_after: float
-    roll_added: dict[int, float]
+    sway_added: dict[int, float]
 
 
 def momentum_function(model: Model) -> ca.Function:
@@ -68,14 +76,14 @@ def required_cop_y(com, com_acc, h_rate, mass: float):
     return com[1, :] + (h_rate[0, :] - com[2, :] * f_y) / f_z
 
 
-def balance_roll(pattern: GaitPattern, model: Model, samples: int = 200
+def balance_sway(pattern: GaitPattern, model: Model, samples: int = 200
                  ) -> tuple[GaitPattern, Balance]:
-    """The pattern with the roll correction that centres the needed COP under the foot."""
+    """The pattern with the sway correction that centres the needed COP under the foot."""
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
     momentum = momentum_function(model).expand().map(samples)
     mass = float(ca.Function("mass", [], [model.biorbd.mass().to_mx()])()["o0"])
-    x = ca.MX.sym("x", 2 * len(ROLL_HARMONICS))
-    misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern), pattern.period, t,
+    x = ca.MX.sym("x", 2 * len(HARMONICS))
+    misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern, model), pattern.period, t,
                      momentum, mass)
     single = _right_single_support(momentum, pattern, t)
     residual = ca.vertcat(misfit[single], REGULARISATION * x)
@@ -87,23 +95,23 @@ def balance_roll(pattern: GaitPattern, model: Model, samples: int = 200
         value -= np.linalg.lstsq(jac, r.ravel(), rcond=None)[0]
     after = np.array(step(value)[0]).ravel()[:len(single)]
     added = {h: float(np.hypot(value[2 * k], value[2 * k + 1]))
-             for k, h in enumerate(ROLL_HARMONICS)}
+             for k, h in enumerate(HARMONICS)}
     report = Balance(_rms(before), float(np.max(np.abs(before))), _rms(after),
                      float(np.max(np.abs(after))), added)
-    coefficients = pattern.coefficients + np.array(_correction(ca.DM(value), pattern))
+    coefficients = pattern.coefficients + np.array(_correction(ca.DM(value), pattern, model))
     return GaitPattern(pattern.period, coefficients, pattern.provenance,
                        pattern.residuals), report
 
 
-def _correction(x, pattern: GaitPattern):
-    """Coefficient change (21 x (2 + 2N)) for roll harmonics x = [a_1, b_1, a_3, b_3, ...]."""
+def _correction(x, pattern: GaitPattern, model: Model):
+    """Coefficient change (21 x (2 + 2N)) for sway harmonics x = [a_1, b_1, a_3, b_3, ...]."""
     n = pattern.harmonics
     out = ca.MX.zeros(*pattern.coefficients.shape) if isinstance(x, ca.MX) else ca.DM.zeros(
         *pattern.coefficients.shape)
-    for k, h in enumerate(ROLL_HARMONICS):
+    for k, h in enumerate(HARMONICS):
         if h > n:
             continue
-        for name, sign in CHANGED.items():
+        for name, sign in changed(model).items():
             out[index(name), 1 + h] += sign * x[2 * k]
             out[index(name), 1 + n + h] += sign * x[2 * k + 1]
     return out

@@ -203,7 +203,7 @@ def parser() -> argparse.ArgumentParser:
     walk.add_argument("--support", help="supporting components to switch on from outside, "
                       "e.g. x,y,z,yaw,pitch,roll (default: only y)")
     walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
-                      "without the trunk roll correction that centres the needed COP (balance.py)")
+                      "without the trunk sway correction that centres the needed COP (balance.py)")
     _integrator_options(walk)
     walk.set_defaults(func=_walk)
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .balance import balance_roll
+from .balance import balance_sway
 from .body.biomod import GRAVITY
 from .body.skeleton import N_Q, index
 from .control.stabilisers import Stabilisers
@@ -93,9 +93,9 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
 
     Measurements have no ankle inversion (a neutral pattern), but a sole tilted by the pelvis
     roll and hip adduction stands on its edge: the inversion pattern becomes the angle that keeps
-    the sole level across.  With ``balance`` the trunk's roll is corrected so that the centre of
-    pressure the motion needs in single support lies under the stance foot (balance.py; the
-    report goes into the provenance under "balance").  Measured trunk heights belong to another
+    the sole level across.  With ``balance`` the trunk's lateral sway is corrected so that the
+    centre of pressure the motion needs in single support lies under the stance foot
+    (balance.py; the report goes into the provenance under "balance").  Measured trunk heights belong to another
     person's legs: the height is shifted so that, on average over a stride, the lowest contact
     point has the static penetration.
     """
@@ -103,7 +103,7 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     heights = contact_heights(model)
     fitted = _levelled(pattern, heights, t)
     if balance:
-        balanced, report = balance_roll(fitted, model, samples)
+        balanced, report = balance_sway(fitted, model, samples)
         provenance = {**pattern.provenance, "balance": asdict(report)}
         fitted = _levelled(GaitPattern(pattern.period, balanced.coefficients, provenance,
                                        pattern.residuals), heights, t)
