@@ -36,10 +36,10 @@ STANCE_HEIGHT = 0.01   # m: a foot this close to its lowest point is on the grou
 ITERATIONS = 5         # Gauss-Newton steps; the misfit is nearly linear in the correction
 
 
-def changed(model: Model) -> dict[str, float]:
+def _rows(model: Model) -> dict[str, float]:
     """Rows the correction moves, per metre of sway: the trunk, and both hips so that the feet
-    stay put (the right foot moves to -y relative to the pelvis by less adduction, the left
-    by more)."""
+    stay put (relative to the pelvis the right foot moves to -y with less adduction, the left
+    with more)."""
     leg = model.subject.segments["thigh"].length + model.subject.segments["shank"].length
     return {"lower_trunk_ty": 1.0, "hip_adduction_r": -1.0 / leg, "hip_adduction_l": 1.0 / leg}
 
@@ -81,10 +81,10 @@ def balance_sway(pattern: GaitPattern, model: Model, samples: int = 200
     """The pattern with the sway correction that centres the needed COP under the foot."""
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
     momentum = momentum_function(model).expand().map(samples)
-    mass = float(ca.Function("mass", [], [model.biorbd.mass().to_mx()])()["o0"])
+    rows = _rows(model)
     x = ca.MX.sym("x", 2 * len(HARMONICS))
-    misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern, model), pattern.period, t,
-                     momentum, mass)
+    misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern, rows),
+                     pattern.period, t, momentum, model.subject.segment_mass)
     single = _right_single_support(momentum, pattern, t)
     residual = ca.vertcat(misfit[single], REGULARISATION * x)
     step = ca.Function("balance", [x], [residual, ca.jacobian(residual, x)])
@@ -98,12 +98,12 @@ def balance_sway(pattern: GaitPattern, model: Model, samples: int = 200
              for k, h in enumerate(HARMONICS)}
     report = Balance(_rms(before), float(np.max(np.abs(before))), _rms(after),
                      float(np.max(np.abs(after))), added)
-    coefficients = pattern.coefficients + np.array(_correction(ca.DM(value), pattern, model))
+    coefficients = pattern.coefficients + np.array(_correction(ca.DM(value), pattern, rows))
     return GaitPattern(pattern.period, coefficients, pattern.provenance,
                        pattern.residuals), report
 
 
-def _correction(x, pattern: GaitPattern, model: Model):
+def _correction(x, pattern: GaitPattern, rows: dict[str, float]):
     """Coefficient change (21 x (2 + 2N)) for sway harmonics x = [a_1, b_1, a_3, b_3, ...]."""
     n = pattern.harmonics
     out = ca.MX.zeros(*pattern.coefficients.shape) if isinstance(x, ca.MX) else ca.DM.zeros(
@@ -111,9 +111,9 @@ def _correction(x, pattern: GaitPattern, model: Model):
     for k, h in enumerate(HARMONICS):
         if h > n:
             continue
-        for name, sign in changed(model).items():
-            out[index(name), 1 + h] += sign * x[2 * k]
-            out[index(name), 1 + n + h] += sign * x[2 * k + 1]
+        for name, per_metre in rows.items():
+            out[index(name), 1 + h] += per_metre * x[2 * k]
+            out[index(name), 1 + n + h] += per_metre * x[2 * k + 1]
     return out
 
 

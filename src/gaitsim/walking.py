@@ -95,9 +95,9 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     roll and hip adduction stands on its edge: the inversion pattern becomes the angle that keeps
     the sole level across.  With ``balance`` the trunk's lateral sway is corrected so that the
     centre of pressure the motion needs in single support lies under the stance foot
-    (balance.py; the report goes into the provenance under "balance").  Measured trunk heights belong to another
-    person's legs: the height is shifted so that, on average over a stride, the lowest contact
-    point has the static penetration.
+    (balance.py; the report goes into the provenance under "balance").  Measured trunk heights
+    belong to another person's legs: the height is shifted so that, on average over a stride,
+    the lowest contact point has the static penetration.
     """
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
     heights = contact_heights(model)
