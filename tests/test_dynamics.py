@@ -34,8 +34,8 @@ def test_compiled_equals_interpreted(compiled):
         assert np.max(np.abs(a - b)) <= 1e-9 * max(1.0, np.max(np.abs(b)))
 
 
-def test_compiled_jacobian_is_exact(compiled):
-    """The compiled d f / d x equals CasADi's symbolic Jacobian of the interpreted f."""
+def test_compiled_jacobian_equals_the_interpreted_one(compiled):
+    """The compiled Newton Jacobian equals the same expression evaluated by CasADi."""
     p = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)), 0.0)
     jac = compiled.jacobian()
     interpreted = compiled.model.dae_jacobian(compiled.model.dae_function())
@@ -45,16 +45,24 @@ def test_compiled_jacobian_is_exact(compiled):
         assert np.max(np.abs(a - b)) <= 1e-9 * max(1.0, np.max(np.abs(b)))
 
 
-def test_jacobian_matches_finite_differences_in_flight(compiled):
-    """Away from the contact law's kinks (feet in the air) central differences agree."""
-    p = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)), 0.0)
-    x = _random_states(1, seed=3)[0]
-    x[2] = 1.5
+def test_newton_jacobian_has_the_stiff_part_of_the_exact_one(compiled):
+    """Standing on both feet (contact, PD and support stiff), against central differences of
+    f: the velocity block within 5 % and the stiffest modes of both blocks within 5 %."""
+    x0, params, pattern = stand(compiled.model.subject)
+    result = simulate(compiled, x0, params, pattern, 0.2, progress=False)
+    x = np.concatenate([result.q[-1], result.qdot[-1]])
+    p = pack_parameters(params, pattern, 0.0)
     j = np.array(compiled.jacobian()(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
-    h = 1e-6
     f = lambda xx: np.array(compiled.dae(0.0, xx, [], p, [])[0]).ravel()
+    h = 1e-7
     fd = np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(2 * N_Q)])
-    assert np.max(np.abs(j - fd)) < 1e-5 * np.max(np.abs(fd))
+    by_q, by_qdot = (slice(0, N_Q), slice(N_Q, 2 * N_Q))
+    assert np.array_equal(j[:N_Q], fd[:N_Q].round())  # d qdot / dx: [0 I]
+    velocity = j[N_Q:, by_qdot], fd[N_Q:, by_qdot]
+    assert np.linalg.norm(velocity[0] - velocity[1]) < 0.05 * np.linalg.norm(velocity[1])
+    for block in (by_q, by_qdot):
+        radius = [np.abs(np.linalg.eigvals(a[N_Q:, block])).max() for a in (j, fd)]
+        assert abs(radius[0] / radius[1] - 1.0) < 0.05
 
 
 @pytest.fixture(scope="module")

@@ -190,25 +190,54 @@ class Model:
                         ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
         return f.expand()
 
-    @staticmethod
-    def dae_jacobian(dae: ca.Function) -> ca.Function:
-        """CasADi's ``jac_dae`` signature with the exact blocks CVODES uses (d ode/dx, d ode/dt).
+    def dae_jacobian(self, dae: ca.Function) -> ca.Function:
+        """The Newton Jacobian CVODES uses, in CasADi's ``jac_dae`` signature: d ode/dx with
+        the stiff forces exact and the inertia frozen,
 
-        The blocks with respect to p are declared structurally zero: computing them would
-        quadruple the C code, and gaitsim never asks the integrator for parameter sensitivities.
+            d qddot/dq    ~ M^-1 (sum_i J_i^T dF_i/dp J_i - K),
+            d qddot/dqdot ~ M^-1 (sum_i J_i^T dF_i/dv J_i - D),
+
+        F_i the contact law at point i (position p, velocity v, Jacobian J_i), K and D the
+        diagonal stiffness and damping of the driving torques and of the supporting wrench where
+        it is on.  CVODES needs the Jacobian only for its Newton iterations; the error test on f
+        sets the accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
+        stabilisers' and the virtual support's dependence on the state) changes results only
+        within the tolerance, and halves the compile time against the exact Jacobian
+        (docs/model.md).  The blocks for t and p are declared zero: gaitsim never asks for
+        sensitivities.
         """
-        t, x, z, p, u = dae.sx_in()
-        ode = dae(t, x, z, p, u)[0]
+        t, x, p = self.symbols
+        parts = ca.Function("parts", [t, x, p], self._newton_parts(x, p)).expand()
+        ts, xs, zs, ps, us = dae.sx_in()
+        mass, stiffness, damping = parts(ts, xs, ps)
+        zero, one = ca.SX.zeros(N_Q, N_Q), ca.SX.eye(N_Q)
+        jx = ca.vertcat(ca.horzcat(zero, one),
+                        ca.horzcat(ca.solve(mass, stiffness), ca.solve(mass, damping)))
         outs = [ca.SX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
         blocks, names = [], []
         for i, oname in enumerate(dae.name_out()):
-            for var, vname in zip((t, x, z, p, u), dae.name_in()):
+            for var, vname in zip((ts, xs, zs, ps, us), dae.name_in()):
                 shape = (dae.size1_out(i), var.numel())
-                exact = i == 0 and vname in ("t", "x")
-                blocks.append(ca.jacobian(ode, var) if exact else ca.SX(ca.Sparsity(*shape)))
+                blocks.append(jx if (i, vname) == (0, "x") else ca.SX(ca.Sparsity(*shape)))
                 names.append(f"jac_{oname}_{vname}")
-        return ca.Function("jac_dae", [t, x, z, p, u, *outs], blocks,
+        return ca.Function("jac_dae", [ts, xs, zs, ps, us, *outs], blocks,
                            [*dae.name_in(), *(f"out_{n}" for n in dae.name_out())], names)
+
+    def _newton_parts(self, x, p):
+        """Mass matrix M, and the stiff forces' slopes with respect to q and qdot (N_Q x N_Q)."""
+        q, qdot = x[:N_Q], x[N_Q:]
+        b = LAYOUT.split(p)
+        pos, vel, jac, _ = self.contact_kinematics(q, qdot)
+        d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
+        force = b["contact_on"] * point_force(d, v, *ca.vertsplit(b["contact"]))
+        slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
+        stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"]))
+        damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"]))
+        for i in range(N_POINTS):
+            by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
+            stiffness += jac[i].T @ by_position @ jac[i]
+            damping += jac[i].T @ by_velocity @ jac[i]
+        return [self.biorbd.massMatrix(q).to_mx(), stiffness, damping]
 
     def output_function(self) -> ca.Function:
         """The quantities results are made of, at one instant, stacked in one column."""
@@ -266,7 +295,7 @@ def find_compiler() -> str | None:
 
 @dataclass
 class CompiledModel:
-    """The RHS with its exact Jacobian and the output function, compiled or interpreted."""
+    """The RHS with its Newton Jacobian and the output function, compiled or interpreted."""
 
     model: Model
     dae: ca.Function
@@ -299,7 +328,7 @@ class CompiledModel:
         return out
 
     def jacobian(self) -> ca.Function:
-        """The exact Jacobian that CVODES uses (``jac_dae``)."""
+        """The Newton Jacobian that CVODES uses (``jac_dae``)."""
         if self.library is None:
             return self.model.dae_jacobian(self.dae)
         return ca.external("jac_dae", str(self.library))
@@ -320,7 +349,7 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
     with open(folder / f"{lib.stem}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # one builder at a time; the others then load its result
         if not lib.exists():
-            print(f"gaitsim: compiling the model (once per subject, ~25 s) into {lib}", file=log)
+            print(f"gaitsim: compiling the model (once per subject, ~15 s) into {lib}", file=log)
             _build(model, cc, lib)
             built = time.perf_counter() - start
     return CompiledModel(model, ca.external("dae", str(lib)), ca.external("outputs", str(lib)),
@@ -328,7 +357,7 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
 
 
 def _build(model: Model, cc: str, lib: Path) -> None:
-    """Generate C (the RHS with the outputs, and apart the 13x larger Jacobian), compile the two
+    """Generate C (the RHS with the outputs, and apart the Newton Jacobian), compile the two
     files in parallel on two cores, link them and move the library into place."""
     dae = model.dae_function()
     units = {"gaitsim_rhs": [dae, model.output_function()], "gaitsim_jac": [model.dae_jacobian(dae)]}
