@@ -10,6 +10,8 @@ import dataclasses
 import pytest
 
 from gaitsim.analysis.gait import summary
+from gaitsim.body.subject import load_subject, scale_subject
+from gaitsim.dynamics import Model, compile_model
 from gaitsim.patterns import default_pattern
 from gaitsim.simulate import simulate
 from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
@@ -50,3 +52,14 @@ def test_walks_with_contact_constants_20_percent_off(compiled, name, factor):
     result, s = _walk(compiled, dataclasses.replace(params, contact=contact))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
+
+
+@pytest.mark.parametrize("height, mass", [(1.60, 55.0), (1.95, 95.0)])
+def test_scaled_subjects_walk_20_s(height, mass):
+    """The default gains are not the default subject's alone: a smaller and a larger person
+    (scale_subject) walk the default pattern 20 s too."""
+    compiled = compile_model(Model(scale_subject(load_subject(), height, mass)))
+    result, s = _walk(compiled, default_walk_parameters())
+    assert result.status == "complete", result.message
+    assert abs(s["heading_drift_deg"]) < 10.0
+    assert abs(s["lateral_drift_m"]) < 0.5

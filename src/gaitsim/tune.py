@@ -78,6 +78,9 @@ def _setup(subject_path, settings: TuneSettings) -> None:
                    settings=settings)
 
 
+MAX_STEPS = 20000  # per 0.5 s chunk, 30x a normal walk's: a stalling candidate fails fast
+
+
 def cost(z: np.ndarray) -> float:
     """One candidate's cost: the mean over the nominal walk and the contact variations."""
     from dataclasses import replace
@@ -100,7 +103,8 @@ def _walk_cost(params) -> float:
     w = _worker
     s: TuneSettings = w["settings"]
     result = simulate(w["compiled"], w["x0"], params, w["pattern"], s.duration,
-                      IntegratorSettings(rtol=s.rtol, atol=s.rtol), progress=False, stop=Fall())
+                      IntegratorSettings(rtol=s.rtol, atol=s.rtol, max_steps=MAX_STEPS),
+                      progress=False, stop=Fall())
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
     weight = w["compiled"].model.subject.segment_mass * GRAVITY
     effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / weight

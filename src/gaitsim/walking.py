@@ -34,19 +34,23 @@ SWING_WEIGHT = 0.05   # weight of the neutral (zero) inversion in swing against 
 # Gains of the default walk that `gaitsim tune` may change: name -> (default, low, high).
 TUNABLE = {
     "delta": (2.0, 0.1, 20.0),                 # yaw, the paper's delta [rad/rad]
-    "psi_y": (6e3, 5e2, 5e4), "eta_y": (600.0, 50.0, 5e3),          # lateral supporting force
     "psi_z": (2e4, 2e3, 2e5), "eta_z": (2e3, 2e2, 2e4),            # virtual vertical support
     "psi_pitch": (2e3, 2e2, 2e4), "eta_pitch": (200.0, 20.0, 2e3),  # virtual pitch support
     "psi_roll": (2e3, 2e2, 2e4), "eta_roll": (200.0, 20.0, 2e3),    # virtual roll support
 }
 TUNED = Path(__file__).parent / "data" / "tuned_walk.json"
+# The lateral supporting force (psi N/m, eta N s/m): fixed, not tuned.  Tuned for the default
+# subject alone it fell to 4106 / 866 (18 N RMS), and a scaled 1.95 m, 95 kg subject then fell at
+# 7.5 s; at these values both it and a 1.60 m, 55 kg subject walk 20 s (docs/walking.md).
+LATERAL = (1e4, 1.6e3)
 
 
 def tuned_gains() -> dict[str, float]:
     """The shipped result of `gaitsim tune` (its file also says how it was found)."""
     gains = {k: v[0] for k, v in TUNABLE.items()}
     if TUNED.is_file():
-        gains.update(json.loads(TUNED.read_text())["gains"])
+        found = json.loads(TUNED.read_text())["gains"]
+        gains.update({k: v for k, v in found.items() if k in TUNABLE})
     return gains
 
 
@@ -61,7 +65,7 @@ def walk_parameters(gains: dict[str, float]) -> ModelParameters:
     """
     g = {k: v[0] for k, v in TUNABLE.items()} | gains
     support = SupportingWrench({
-        "x": ForceGains(on=False), "y": ForceGains(psi=g["psi_y"], eta=g["eta_y"], on=True),
+        "x": ForceGains(on=False), "y": ForceGains(psi=LATERAL[0], eta=LATERAL[1], on=True),
         "z": ForceGains(psi=g["psi_z"], eta=g["eta_z"], on=False, virtual=True),
         "yaw": TorqueGains(on=False),
         "pitch": TorqueGains(psi=g["psi_pitch"], eta=g["eta_pitch"], on=False, virtual=True),
