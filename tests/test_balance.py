@@ -40,19 +40,19 @@ def test_momentum_law_matches_the_contact_forces(compiled, ground_only):
 
 
 def test_needed_cop_is_the_contact_cop(compiled, ground_only):
-    """With the ground carrying all, the needed COP is the forces' own COP, up to the term
-    of lateral forces acting below z = 0 (the penetration)."""
+    """In single support the needed COP is the stance foot's own (Result.cop: the point of the
+    ground plane about which its contact forces have no horizontal moment)."""
     r = ground_only
     com, acc, h_rate, _ = (np.array(v) for v in momentum_function(compiled.model).map(
         len(r.t))(r.q.T, r.qdot.T, r.qddot.T))
     needed = required_cop_y(com, acc, h_rate, compiled.model.subject.segment_mass)
-    f, p = r.point_forces, r.point_positions
-    fz = f[:, :, 2].sum(axis=1)
-    loaded = fz > 100.0
-    cop = (f[:, :, 2] * p[:, :, 1]).sum(axis=1) / fz
-    below = (f[:, :, 1] * p[:, :, 2]).sum(axis=1) / fz
-    assert loaded.sum() > 100
-    assert np.abs(needed - (cop - below))[loaded].max() < 1e-7
+    fz = r.grf[:, :, 2]
+    checked = 0
+    for foot, other in ((0, 1), (1, 0)):
+        alone = (fz[:, foot] > 100.0) & (fz[:, other] == 0.0)
+        checked += alone.sum()
+        assert np.abs(needed[alone] - r.cop[alone, foot, 1]).max() < 1e-7
+    assert checked > 100
 
 
 @pytest.fixture(scope="module")

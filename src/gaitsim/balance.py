@@ -28,11 +28,12 @@ import numpy as np
 from .body.biomod import GRAVITY
 from .body.skeleton import N_Q, index
 from .dynamics import N_POINTS, Model
+from .footprints import contact_heights, feet_down, heights_along
 from .patterns.pattern import GaitPattern, derivative, fourier_targets
 
 HARMONICS = (1, 3, 5, 7)  # odd: lateral position changes sign every step (patterns/symmetry.py)
 REGULARISATION = 0.3   # weight of the sway added [m] against the COP misfit [m]
-STANCE_HEIGHT = 0.01   # m: a foot this close to its lowest point is on the ground
+SUPPORT_HEIGHT = 0.01  # m: a foot this close to its lowest point carries the body
 ITERATIONS = 5         # Gauss-Newton steps; the misfit is nearly linear in the correction
 
 
@@ -85,7 +86,9 @@ def balance_sway(pattern: GaitPattern, model: Model, samples: int = 200
     x = ca.MX.sym("x", 2 * len(HARMONICS))
     misfit = _misfit(ca.DM(pattern.coefficients) + _correction(x, pattern, rows),
                      pattern.period, t, momentum, model.subject.segment_mass)
-    single = _right_single_support(momentum, pattern, t)
+    right, left = feet_down(heights_along(contact_heights(model), pattern.value(t)),
+                            SUPPORT_HEIGHT)
+    single = [int(i) for i in np.flatnonzero(right & ~left)]  # the right foot alone
     residual = ca.vertcat(misfit[single], REGULARISATION * x)
     step = ca.Function("balance", [x], [residual, ca.jacobian(residual, x)])
     value = np.zeros(x.numel())
@@ -133,15 +136,6 @@ def _misfit(coefficients, period: float, t: np.ndarray, momentum: ca.Function, m
     lateral = ca.reshape(points[1, :], N_POINTS, len(t))
     midline = ca.sum1(lateral[:N_POINTS // 2, :]) / (N_POINTS // 2)
     return (required_cop_y(com, com_acc, h_rate, mass) - midline).T
-
-
-def _right_single_support(momentum: ca.Function, pattern: GaitPattern, t: np.ndarray):
-    """Indices of the instants when only the right foot is on the ground in the pattern."""
-    q = pattern.value(t).T
-    heights = np.array(momentum(q, q * 0, q * 0)[3])[2].reshape(len(t), N_POINTS)
-    right, left = heights[:, :N_POINTS // 2].min(1), heights[:, N_POINTS // 2:].min(1)
-    on_r, on_l = right < right.min() + STANCE_HEIGHT, left < left.min() + STANCE_HEIGHT
-    return [int(i) for i in np.flatnonzero(on_r & ~on_l)]
 
 
 def _rms(values: np.ndarray) -> float:

@@ -91,7 +91,6 @@ def _walk(args) -> int:
     result = simulate(compiled, x0, params, pattern, args.duration, settings,
                       progress=not args.quiet, stop=Fall())
     walk = summary(result, pattern)
-    walk["pattern_balance"] = pattern.provenance.get("balance")
     weight = subject.segment_mass * GRAVITY
     write_results(result, out, model.biomod, extra={"walk": walk},
                   figures={"grf.png": grf_figure(result, weight),

@@ -360,7 +360,8 @@ def _build(model: Model, cc: str, lib: Path) -> None:
     """Generate C (the RHS with the outputs, and apart the Newton Jacobian), compile the two
     files in parallel on two cores, link them and move the library into place."""
     dae = model.dae_function()
-    units = {"gaitsim_rhs": [dae, model.output_function()], "gaitsim_jac": [model.dae_jacobian(dae)]}
+    units = {"gaitsim_rhs": [dae, model.output_function()],
+             "gaitsim_jac": [model.dae_jacobian(dae)]}
     with tempfile.TemporaryDirectory(dir=lib.parent) as tmp:
         jobs, objects = [], []
         for name, functions in units.items():

@@ -2,9 +2,10 @@
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
 candidate walks with the nominal contact law and with a few contact variations; candidates of a
-generation run in parallel, one process per core.  The cost adds, in this order of weight: how early the walk fell, the external
-supporting effort (RMS per body weight), and the trunk's deviation from its pattern.  Gains are
-searched on a log scale within the bounds of walking.TUNABLE.
+generation run in parallel, one process per core.  The cost adds, in this order of weight: how
+early the walk fell, the external supporting effort (RMS per body weight), and the trunk's
+deviation from its pattern.  Gains are searched on a log scale within the bounds of
+walking.TUNABLE.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from .parameters import check, param
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
 DEVIATION_WEIGHT = 10.0  # per m of RMS trunk position error (and per rad of yaw error)
+MAX_STEPS = 20000  # per 0.5 s chunk, 30x a normal walk's: a stalling candidate fails fast
 
 _worker: dict = {}
 
@@ -76,9 +78,6 @@ def _setup(subject_path, settings: TuneSettings) -> None:
     pattern = fit_to_subject(default_pattern(), model, k)
     _worker.update(compiled=compiled, pattern=pattern, x0=initial_state(pattern, model, k),
                    settings=settings)
-
-
-MAX_STEPS = 20000  # per 0.5 s chunk, 30x a normal walk's: a stalling candidate fails fast
 
 
 def cost(z: np.ndarray) -> float:

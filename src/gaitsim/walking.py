@@ -16,10 +16,11 @@ import numpy as np
 
 from .balance import balance_sway
 from .body.biomod import GRAVITY
-from .body.skeleton import N_Q, index
+from .body.skeleton import index
 from .control.stabilisers import Stabilisers
 from .control.support import ForceGains, SupportingWrench, TorqueGains
 from .dynamics import N_POINTS, Model
+from .footprints import contact_heights, feet_down, heights_along
 from .parameters import check, param
 from .patterns.fit import fit_series
 from .patterns.pattern import GaitPattern
@@ -27,7 +28,7 @@ from .patterns.symmetry import half_stride_later
 from .simulate import ModelParameters
 
 TZ = index("lower_trunk_tz")
-STANCE_HEIGHT = 0.02  # m: a foot whose lowest point is this close to its lowest is in stance
+STANCE_HEIGHT = 0.02  # m: a foot this close to its lowest point is levelled as in stance
 SWING_WEIGHT = 0.05   # weight of the neutral (zero) inversion in swing against level in stance
 
 
@@ -79,13 +80,6 @@ def default_walk_parameters() -> ModelParameters:
     return walk_parameters(tuned_gains())
 
 
-def contact_heights(model: Model):
-    """A function q -> heights (10,) of the contact points [m]."""
-    q = ca.MX.sym("q", N_Q)
-    z = ca.vertcat(*[m.to_mx()[2] for m in model.biorbd.markers(q)][:N_POINTS])
-    return ca.Function("heights", [q], [z])
-
-
 def static_penetration(model: Model, k: float) -> float:
     """Penetration [m] with the body weight shared by five points (one foot)."""
     return model.subject.segment_mass * GRAVITY / (N_POINTS / 2 * k)
@@ -112,7 +106,7 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
         fitted = _levelled(GaitPattern(pattern.period, balanced.coefficients, provenance,
                                        pattern.residuals), heights, t)
     coefficients = fitted.coefficients.copy()
-    lowest = np.array([float(ca.mmin(heights(qi))) for qi in fitted.value(t)])
+    lowest = heights_along(heights, fitted.value(t)).min(axis=1)
     coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
     return GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
 
@@ -121,10 +115,9 @@ def _levelled(pattern: GaitPattern, heights: ca.Function, t: np.ndarray) -> Gait
     """The pattern with the inversion that levels the sole across in stance (zero in swing)."""
     coefficients = pattern.coefficients.copy()
     q = pattern.value(t)
-    low = np.array([float(ca.mmin(heights(qi)[:N_POINTS // 2])) for qi in q])
-    stance = low < np.min(low) + STANCE_HEIGHT  # the right foot on (or near) the ground
+    stance = feet_down(heights_along(heights, q), STANCE_HEIGHT)[0]  # the right foot
     inversion = np.zeros(len(t))
-    inversion[stance] = [_level_inversion(heights, qi) for qi in q[stance]]
+    inversion[stance] = _level_inversion(heights, q[stance])
     right = fit_series(t, inversion, pattern.period, pattern.harmonics, "ankle_inversion_r",
                        weights=np.where(stance, 1.0, SWING_WEIGHT))
     coefficients[index("ankle_inversion_r")] = right
@@ -132,18 +125,19 @@ def _levelled(pattern: GaitPattern, heights: ca.Function, t: np.ndarray) -> Gait
     return GaitPattern(pattern.period, coefficients, pattern.provenance, pattern.residuals)
 
 
-def _level_inversion(heights: ca.Function, q: np.ndarray, iterations: int = 4) -> float:
-    """Right ankle inversion [rad] that levels the line from the fifth to the first metatarsal."""
+def _level_inversion(heights: ca.Function, q: np.ndarray, iterations: int = 4) -> np.ndarray:
+    """Right ankle inversion [rad] for each pose (rows of q) that levels the line from the
+    fifth to the first metatarsal."""
     first, fifth = 2, 3  # contact point order: heel medial, heel lateral, first, fifth, toe
     j = index("ankle_inversion_r")
     q = q.copy()
     for _ in range(iterations):  # Newton on the height difference, nearly linear in the angle
-        z = np.array(heights(q)).ravel()
-        q[j] += 1e-6
-        dz = (np.array(heights(q)).ravel() - z) / 1e-6
-        q[j] -= 1e-6
-        q[j] -= (z[first] - z[fifth]) / (dz[first] - dz[fifth])
-    return q[j]
+        z = heights_along(heights, q)
+        q[:, j] += 1e-6
+        dz = (heights_along(heights, q) - z) / 1e-6
+        q[:, j] -= 1e-6
+        q[:, j] -= (z[:, first] - z[:, fifth]) / (dz[:, first] - dz[:, fifth])
+    return q[:, j]
 
 
 def initial_state(pattern: GaitPattern, model: Model, k: float, t0: float = 0.0) -> np.ndarray:

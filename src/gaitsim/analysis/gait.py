@@ -61,6 +61,7 @@ def summary(result: Result, pattern) -> dict:
         "heading_drift_deg": float(np.degrees(change[YAW])),
         "lateral_drift_m": float(change[Y]),
         "supporting_effort": effort,
+        "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
     }
 
 

@@ -1,0 +1,32 @@
+"""Where a pattern puts the feet: the contact points' heights over a stride, and which foot is
+down.  Shared by fitting the pattern to the model (walking.py) and balancing it (balance.py).
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from .body.skeleton import N_Q
+from .dynamics import N_POINTS, Model
+
+HALF = N_POINTS // 2  # the right foot's points come first, then the left's
+
+
+def contact_heights(model: Model) -> ca.Function:
+    """A function q -> heights (10,) of the contact points [m]; map it for many poses."""
+    q = ca.MX.sym("q", N_Q)
+    z = ca.vertcat(*[m.to_mx()[2] for m in model.biorbd.markers(q)][:N_POINTS])
+    return ca.Function("heights", [q], [z]).expand()
+
+
+def heights_along(heights: ca.Function, q: np.ndarray) -> np.ndarray:
+    """Heights (n, 10) for poses q (n, 21), in one mapped call."""
+    return np.array(heights.map(len(q))(q.T)).T
+
+
+def feet_down(z: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per sample, whether the right and the left foot's lowest point is within ``tolerance``
+    [m] of its lowest over the samples (z: heights (n, 10))."""
+    right, left = z[:, :HALF].min(axis=1), z[:, HALF:].min(axis=1)
+    return right < right.min() + tolerance, left < left.min() + tolerance
