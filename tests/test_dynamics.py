@@ -128,7 +128,8 @@ def test_two_runs_identical(standing, compiled):
 
 
 def test_solver_failure_keeps_results(compiled):
-    """A 2 cm drop with too few steps allowed: the impact chunk fails, the flight is kept."""
+    """A 2 cm drop with too few steps allowed per sample: the run fails at the impact and keeps
+    every sample before it, also those of the failing chunk."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
     settings = IntegratorSettings(max_steps=25, chunk=0.02)
@@ -136,8 +137,9 @@ def test_solver_failure_keeps_results(compiled):
     assert result.status == "failed"
     assert "CV_TOO_MUCH_WORK" in result.message
     at = float(result.message.split("failed at t = ")[1].split(" s")[0])
-    assert result.t[-1] < at < result.t[-1] + settings.chunk
+    assert result.t[-1] < at < result.t[-1] + 1.0 / settings.sample_rate
     assert 0.02 <= result.t[-1] < 0.1 and np.all(np.isfinite(result.q))
+    assert result.solver_stats["nsteps"] > 0
 
 
 def test_without_a_compiler_the_interpreter_is_used(monkeypatch, compiled):

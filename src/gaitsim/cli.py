@@ -113,19 +113,24 @@ def _tune(args) -> int:
 
 
 def _with_support(params, names: str | None):
-    """Switch the named supporting components on (from outside), the others as by default."""
+    """Exactly the named supporting components act from outside ("none": no support at all);
+    a component not named that the default walk produces by the legs (virtual) stays so."""
     from dataclasses import replace
 
     from .control.support import COMPONENTS, SupportingWrench
 
-    if not names:
+    if names is None:
         return params
     chosen = [n.strip() for n in names.split(",") if n.strip()]
+    if chosen == ["none"]:
+        chosen = []
+    elif not chosen:
+        raise InputError("needs component names or 'none'", where="--support")
     for n in chosen:
         if n not in COMPONENTS:
-            raise InputError(f"unknown component {n!r} (expected {', '.join(COMPONENTS)})",
-                             where="--support")
-    comps = {c: replace(g, on=c in chosen or g.on, virtual=g.virtual and c not in chosen)
+            raise InputError(f"unknown component {n!r} (expected {', '.join(COMPONENTS)} or "
+                             "none)", where="--support")
+    comps = {c: replace(g, on=c in chosen, virtual=g.virtual and c not in chosen)
              for c, g in params.support.components.items()}
     return replace(params, support=SupportingWrench(comps))
 
@@ -199,8 +204,8 @@ def parser() -> argparse.ArgumentParser:
     walk.add_argument("--pattern", help="gait pattern JSON from `gaitsim fit` (default: shipped)")
     walk.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (10)")
     walk.add_argument("--out", help="results folder (default results/walk)")
-    walk.add_argument("--support", help="supporting components to switch on from outside, "
-                      "e.g. x,y,z,yaw,pitch,roll (default: only y)")
+    walk.add_argument("--support", help="the supporting components applied from outside, e.g. "
+                      "x,y,z,yaw,pitch,roll, or none (default: y)")
     walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
                       "without the trunk sway correction that centres the needed COP (balance.py)")
     _integrator_options(walk)

@@ -54,7 +54,9 @@ class IntegratorSettings:
     sample_rate: float = param(1000.0, "Hz", 1.0, 1e5, "rate at which results are recorded")
     chunk: float = param(0.5, "s", 1e-3, 100.0, "integration between two progress reports "
                          "(each restarts the BDF method at order 1)")
-    max_steps: int = param(100000, "steps", 1, 1e9, "most steps the solver may take per chunk")
+    max_steps: int = param(1000, "steps", 1, 1e9, "most steps the solver may take between two "
+                           "result samples (a healthy walk needs under 100; a chattering or "
+                           "falling model then fails in seconds instead of grinding on)")
 
     def __post_init__(self):
         check(self, "integrator.")
@@ -102,7 +104,8 @@ def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: Inte
 
 
 FLAGS = {
-    "CV_TOO_MUCH_WORK": "more than max_steps steps in one chunk",
+    "CV_TOO_MUCH_WORK": "more than max_steps steps between two result samples; the contacts "
+                        "chatter, as when the model falls",
     "CV_TOO_MUCH_ACC": "the tolerances cannot be met",
     "CV_ERR_FAILURE": "the error test failed repeatedly (the step became too small)",
     "CV_CONV_FAILURE": "the Newton iteration failed to converge repeatedly",
@@ -144,6 +147,32 @@ def _failure(err: Exception, solver_text: str, t0: float, kept: float) -> str:
     return f"solver failed at {where} ({why}); results kept up to t = {kept:.6f} s"
 
 
+def _integrate(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int, dt: float,
+               settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
+    """States at a chunk's samples (samples x n), the solver's counters, and "" or, when
+    CVODES fails, why: then the samples before the failure are integrated again and kept."""
+    integrator = _integrator(compiled, samples, dt, settings)
+    error = None
+    with _solver_messages() as said:
+        try:
+            x = np.array(integrator(x0=x0, p=p)["xf"]).T
+        except RuntimeError as err:
+            error = err
+    stats = {key: int(integrator.stats().get(key, 0)) for key in STAT_KEYS}
+    if error is None:
+        if said[0].strip():
+            print(said[0].strip(), file=sys.stderr)
+        return x, stats, ""
+    reached = re.findall(r"t = ([-+0-9.eE]+)", said[0])
+    done = min(samples - 1, int(float(reached[-1]) / dt)) if reached else 0
+    x = np.empty((0, len(x0)))
+    if done > 0:
+        x, again, _ = _integrate(compiled, x0, p, done, dt, settings)
+        stats = {key: stats[key] + again[key] for key in STAT_KEYS}
+    t0 = float(p[LAYOUT.slices()["t0"]][0])
+    return x, stats, _failure(error, said[0], t0, t0 + dt * len(x))
+
+
 def simulate(compiled: CompiledModel, x0: np.ndarray, params: ModelParameters, pattern: Pattern,
              duration: float, settings: IntegratorSettings = IntegratorSettings(), *,
              t_start: float = 0.0, progress: bool = True, stop: Stop | None = None) -> Result:
@@ -172,22 +201,18 @@ def simulate(compiled: CompiledModel, x0: np.ndarray, params: ModelParameters, p
         while done < n_samples and status == "complete":
             t0 = float(times[-1][-1])
             take = min(per_chunk, n_samples - done)
-            integrator = _integrator(compiled, take, dt, settings)
             p_chunk[t0_slot] = t0
-            try:
-                with _solver_messages() as said:
-                    x = np.array(integrator(x0=states[-1][-1], p=p_chunk)["xf"]).T
-            except RuntimeError as err:
-                status, message = "failed", _failure(err, "".join(said), t0, t0)
-                break
-            if said[0].strip():
-                print(said[0].strip(), file=sys.stderr)
-            for key in STAT_KEYS:
-                stats[key] += int(integrator.stats().get(key, 0))
+            x, counted, failure = _integrate(compiled, states[-1][-1], p_chunk, take, dt,
+                                             settings)
+            stats = {key: stats[key] + counted[key] for key in STAT_KEYS}
+            if failure:
+                status, message, take = "failed", failure, len(x)
+                if not take:
+                    break
             t = t0 + dt * np.arange(1, take + 1)
             out = compiled.evaluate_outputs(t, x, p_out)
             ended = stop(t, x, out) if stop else None
-            if ended:
+            if ended:  # a fall in a failed chunk's samples is the better explanation
                 keep, status, message = ended
                 t, x, out = t[:keep + 1], x[:keep + 1], {k: v[:keep + 1] for k, v in out.items()}
             times.append(t)

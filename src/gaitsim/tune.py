@@ -24,7 +24,6 @@ from .parameters import check, param
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
 DEVIATION_WEIGHT = 10.0  # per m of RMS trunk position error (and per rad of yaw error)
-MAX_STEPS = 20000  # per 0.5 s chunk, 30x a normal walk's: a stalling candidate fails fast
 
 _worker: dict = {}
 
@@ -102,7 +101,7 @@ def _walk_cost(params) -> float:
     w = _worker
     s: TuneSettings = w["settings"]
     result = simulate(w["compiled"], w["x0"], params, w["pattern"], s.duration,
-                      IntegratorSettings(rtol=s.rtol, atol=s.rtol, max_steps=MAX_STEPS),
+                      IntegratorSettings(rtol=s.rtol, atol=s.rtol),
                       progress=False, stop=Fall())
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
     weight = w["compiled"].model.subject.segment_mass * GRAVITY
