@@ -209,10 +209,10 @@ class Model:
         t, x, p = self.symbols
         parts = ca.Function("parts", [t, x, p], self._newton_parts(x, p)).expand()
         ts, xs, zs, ps, us = dae.sx_in()
-        mass, stiffness, damping = parts(ts, xs, ps)
+        inverse_mass, stiffness, damping = parts(ts, xs, ps)
         zero, one = ca.SX.zeros(N_Q, N_Q), ca.SX.eye(N_Q)
         jx = ca.vertcat(ca.horzcat(zero, one),
-                        ca.horzcat(ca.solve(mass, stiffness), ca.solve(mass, damping)))
+                        ca.horzcat(inverse_mass @ stiffness, inverse_mass @ damping))
         outs = [ca.SX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
         blocks, names = [], []
         for i, oname in enumerate(dae.name_out()):
@@ -224,7 +224,8 @@ class Model:
                            [*dae.name_in(), *(f"out_{n}" for n in dae.name_out())], names)
 
     def _newton_parts(self, x, p):
-        """Mass matrix M, and the stiff forces' slopes with respect to q and qdot (N_Q x N_Q)."""
+        """M^-1 (biorbd's recursive algorithm: a product is cheaper in C than a symbolic solve
+        with M), and the stiff forces' slopes with respect to q and qdot (N_Q x N_Q)."""
         q, qdot = x[:N_Q], x[N_Q:]
         b = LAYOUT.split(p)
         pos, vel, jac, _ = self.contact_kinematics(q, qdot)
@@ -237,7 +238,7 @@ class Model:
             by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
             stiffness += jac[i].T @ by_position @ jac[i]
             damping += jac[i].T @ by_velocity @ jac[i]
-        return [self.biorbd.massMatrix(q).to_mx(), stiffness, damping]
+        return [self.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
 
     def output_function(self) -> ca.Function:
         """The quantities results are made of, at one instant, stacked in one column."""
