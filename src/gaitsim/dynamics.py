@@ -311,15 +311,33 @@ class CompiledModel:
         """``outputs`` over OUTPUT_BATCH samples at once, p shared (given once)."""
         return self.outputs.map("outputs_batch", "serial", OUTPUT_BATCH, [2], [])
 
+    @cached_property
+    def _outputs_buffer(self):
+        """``outputs_batch`` bound to preallocated arrays (t, x, p, result): evaluating it needs
+        no conversion between numpy and CasADi's matrices, which cost twice the evaluation."""
+        f = self.outputs_batch
+        arrays = [np.zeros(f.nnz_in(i)) for i in range(f.n_in())] + [np.zeros(f.nnz_out(0))]
+        buffer, evaluate = f.buffer()
+        for i in range(f.n_in()):
+            buffer.set_arg(i, memoryview(arrays[i]))
+        buffer.set_res(0, memoryview(arrays[-1]))
+        return buffer, evaluate, arrays
+
     def evaluate_outputs(self, t: np.ndarray, x: np.ndarray, p: np.ndarray) -> dict:
         """Every output at samples t (n,) and states x (n, 42), by name, samples first."""
         n = len(t)
         pad = (-n) % OUTPUT_BATCH
         t = np.concatenate([t, np.repeat(t[-1:], pad)])
         x = np.vstack([x, np.repeat(x[-1:], pad, axis=0)])
-        stacked = np.hstack([self.outputs_batch(t[None, i:i + OUTPUT_BATCH],
-                                                x[i:i + OUTPUT_BATCH].T, p).full()
-                             for i in range(0, n + pad, OUTPUT_BATCH)])[:, :n].T
+        _, evaluate, (t_in, x_in, p_in, result) = self._outputs_buffer
+        p_in[:] = p
+        batches = []
+        for i in range(0, n + pad, OUTPUT_BATCH):  # CasADi's column-major: sample after sample
+            t_in[:] = t[i:i + OUTPUT_BATCH]
+            x_in[:] = x[i:i + OUTPUT_BATCH].ravel()
+            evaluate()
+            batches.append(result.reshape(OUTPUT_BATCH, -1).copy())
+        stacked = np.vstack(batches)[:n]
         out, start = {}, 0
         for name, shape in OUTPUTS:
             size = int(np.prod(shape))
