@@ -155,6 +155,15 @@ def test_solver_failure_keeps_results(compiled):
     assert result.solver_stats["nsteps"] > 0
 
 
+def test_step_budget_is_per_millisecond(compiled):
+    """The same 25 steps per ms that fail the drop at 1 kHz results let it finish at 10 Hz:
+    the impact needs more than 25 steps in its millisecond, not in 100 ms."""
+    x0, params, pattern = stand(compiled.model.subject)
+    x0[2] += 0.02
+    settings = IntegratorSettings(max_steps=25, chunk=0.1, sample_rate=10.0)
+    assert simulate(compiled, x0, params, pattern, 1.0, settings, progress=False).complete
+
+
 def test_without_a_compiler_the_interpreter_is_used(monkeypatch, compiled):
     """No C compiler: CasADi's interpreter, said so, and the same right-hand side."""
     import io

@@ -54,9 +54,10 @@ class IntegratorSettings:
     sample_rate: float = param(1000.0, "Hz", 1.0, 1e5, "rate at which results are recorded")
     chunk: float = param(0.5, "s", 1e-3, 100.0, "integration between two progress reports "
                          "(each restarts the BDF method at order 1)")
-    max_steps: int = param(1000, "steps", 1, 1e9, "most steps the solver may take between two "
-                           "result samples (a healthy walk needs under 100; a chattering or "
-                           "falling model then fails in seconds instead of grinding on)")
+    max_steps: int = param(1000, "steps/ms", 1, 1e9, "most steps the solver may take per "
+                           "millisecond simulated, counted between two result samples (a "
+                           "healthy walk needs under 100; a chattering or falling model then "
+                           "fails in seconds instead of grinding on)")
 
     def __post_init__(self):
         check(self, "integrator.")
@@ -95,8 +96,9 @@ def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: Inte
     """A CVODES integrator over ``samples`` steps of dt from t = 0, built once and reused."""
     key = (samples, dt, settings.rtol, settings.atol, settings.max_step, settings.max_steps)
     if key not in compiled.integrators:
+        per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
         opts = {"reltol": settings.rtol, "abstol": settings.atol,
-                "max_step_size": settings.max_step, "max_num_steps": int(settings.max_steps),
+                "max_step_size": settings.max_step, "max_num_steps": per_sample,
                 "linear_solver": "csparse"}
         grid = dt * np.arange(1, samples + 1)
         compiled.integrators[key] = ca.integrator("cvodes", "cvodes", compiled.dae, 0.0, grid, opts)
@@ -104,8 +106,8 @@ def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: Inte
 
 
 FLAGS = {
-    "CV_TOO_MUCH_WORK": "more than max_steps steps between two result samples; the contacts "
-                        "chatter, as when the model falls",
+    "CV_TOO_MUCH_WORK": "more than max_steps steps per millisecond; the contacts chatter, as "
+                        "when the model falls",
     "CV_TOO_MUCH_ACC": "the tolerances cannot be met",
     "CV_ERR_FAILURE": "the error test failed repeatedly (the step became too small)",
     "CV_CONV_FAILURE": "the Newton iteration failed to converge repeatedly",
