@@ -30,6 +30,9 @@ from .errors import InputError
 from .parameters import check, param
 from .results.result import Result
 
+# Newton systems: LAPACK's dense LU.  The 42 x 42 matrix is half dense (the Jacobian's lower
+# blocks are full); on the default walk it is 1.3-1.5x faster than CSparse (docs/model.md).
+LINEAR_SOLVER = "lapacklu"
 STAT_KEYS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
              "n_call_jacF")
 
@@ -99,7 +102,7 @@ def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: Inte
         per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
         opts = {"reltol": settings.rtol, "abstol": settings.atol,
                 "max_step_size": settings.max_step, "max_num_steps": per_sample,
-                "linear_solver": "csparse"}
+                "linear_solver": LINEAR_SOLVER}
         grid = dt * np.arange(1, samples + 1)
         compiled.integrators[key] = ca.integrator("cvodes", "cvodes", compiled.dae, 0.0, grid, opts)
     return compiled.integrators[key]
