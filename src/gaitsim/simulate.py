@@ -57,7 +57,7 @@ class IntegratorSettings:
     sample_rate: float = param(1000.0, "Hz", 1.0, 1e5, "rate at which results are recorded")
     chunk: float = param(0.5, "s", 1e-3, 100.0, "integration between two progress reports "
                          "(each restarts the BDF method at order 1)")
-    max_steps: int = param(1000, "steps/ms", 1, 1e9, "most steps the solver may take per "
+    max_steps: int = param(5000, "steps/ms", 1, 1e9, "most steps the solver may take per "
                            "millisecond simulated, counted between two result samples (a "
                            "healthy walk needs under 100; a chattering or falling model then "
                            "fails in seconds instead of grinding on)")
