@@ -2,9 +2,7 @@
 
 import json
 
-import numpy as np
-
-from gaitsim.cli import EXIT_FAILED, main
+from gaitsim.cli import main
 
 FILES = {"states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
          "summary.json", "model.bioMod", "grf.png"}
@@ -74,17 +72,14 @@ def test_bad_duration_exits_2(tmp_path, compiled):
     assert not out.exists()
 
 
-def test_walk_without_any_support_ends_with_its_results(tmp_path, compiled, capsys):
-    """--support none: all six components off; the walk does not yet stay up (docs/walking.md),
-    and it ends within seconds with what happened and the results up to then."""
-    out = tmp_path / "free"
-    code = main(["walk", "--support", "none", "--duration", "3", "--out", str(out), "--quiet"])
-    walk = json.loads((out / "summary.json").read_text())["walk"]
-    assert code == EXIT_FAILED and walk["status"] in ("fell", "failed")
-    assert all(v["rms"] == 0.0 for v in walk["supporting_effort"].values())
-    states = np.genfromtxt(out / "states.csv", delimiter=",", names=True)
-    assert 1.0 < states["time"][-1] < 3.0
-    assert "t = " in capsys.readouterr().err
+def test_walk_support_names_what_acts_from_outside(tmp_path, compiled):
+    """--support y: the lateral force from outside, the other five off or by the legs (the
+    default walk has none from outside)."""
+    out = tmp_path / "y"
+    assert main(["walk", "--support", "y", "--duration", "1", "--out", str(out), "--quiet"]) == 0
+    effort = json.loads((out / "summary.json").read_text())["walk"]["supporting_effort"]
+    assert effort["y"]["rms"] > 0.0
+    assert all(effort[c]["rms"] == 0.0 for c in ("x", "z", "yaw", "pitch", "roll"))
 
 
 def test_walk_empty_support_list_exits_2(tmp_path):

@@ -134,7 +134,7 @@ def test_short_walk_does_not_fall(short_walk):
     s = summary(result, pattern)
     assert s["strides"] >= 1
     assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.1
-    assert np.all(result.supporting_wrench[:, [0, 2, 3, 4, 5]] == 0.0)  # only y from outside
+    assert np.all(result.supporting_wrench == 0.0)  # nothing from outside
 
 
 def test_fall_is_detected_and_kept(compiled):

@@ -40,9 +40,10 @@ class TuneSettings:
     popsize: int = param(8, "1", 2, 1000, "candidates per generation")
     sigma: float = param(0.5, "1", 1e-3, 5.0, "initial step on the log scale of the gains")
     seed: int = param(1, "1", 0, 2**31 - 1, "random seed of CMA-ES")
-    rtol: float = param(1e-4, "1", 1e-10, 1e-2, "tolerance of the candidate walks (looser than "
-                        "the default walk: tuning ranks, it does not measure)")
-    variations: tuple = (("k", 0.8), ("mu", 0.8))
+    rtol: float = param(1e-6, "1", 1e-10, 1e-2, "tolerance of the candidate walks: the "
+                        "default walk's, so that the walk tuned is the walk run")
+    variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
+                              for factor in (0.8, 1.2))  # the paper's claim of insensitivity
 
     def __post_init__(self):
         check(self, "tune.")
@@ -65,7 +66,9 @@ def _gains(z: np.ndarray) -> dict[str, float]:
 
 
 def _setup(subject_path, settings: TuneSettings) -> None:
-    """Each worker compiles nothing: it loads the cached model once."""
+    """Each worker compiles nothing: it loads the cached model once, and fits the pattern and
+    the start to each stiffness k walked (the static penetration depends on it), as a walk
+    with that k does."""
     from .body.subject import load_subject
     from .dynamics import Model, compile_model
     from .patterns import default_pattern
@@ -73,10 +76,12 @@ def _setup(subject_path, settings: TuneSettings) -> None:
 
     model = Model(load_subject(subject_path))
     compiled = compile_model(model, log=open(os.devnull, "w"))
-    k = walk_parameters({}).contact.k
-    pattern = fit_to_subject(default_pattern(), model, k)
-    _worker.update(compiled=compiled, pattern=pattern, x0=initial_state(pattern, model, k),
-                   settings=settings)
+    nominal = walk_parameters({}).contact.k
+    starts = {}
+    for k in {nominal} | {nominal * f for name, f in settings.variations if name == "k"}:
+        pattern = fit_to_subject(default_pattern(), model, k)
+        starts[k] = (pattern, initial_state(pattern, model, k))
+    _worker.update(compiled=compiled, starts=starts, settings=settings)
 
 
 def cost(z: np.ndarray) -> float:
@@ -100,7 +105,8 @@ def _walk_cost(params) -> float:
 
     w = _worker
     s: TuneSettings = w["settings"]
-    result = simulate(w["compiled"], w["x0"], params, w["pattern"], s.duration,
+    pattern, x0 = w["starts"][params.contact.k]
+    result = simulate(w["compiled"], x0, params, pattern, s.duration,
                       IntegratorSettings(rtol=s.rtol, atol=s.rtol),
                       progress=False, stop=Fall())
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
@@ -123,7 +129,11 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
 
     compile_model(Model(load_subject(subject_path)))  # build the cache once, before the workers
     workers = workers or os.cpu_count() or 1
-    es = cma.CMAEvolutionStrategy(np.zeros(len(_names())), settings.sigma,
+    from .walking import TUNABLE, tuned_gains
+
+    shipped = tuned_gains()  # the search goes on from the shipped result
+    start = [np.log(shipped[name] / TUNABLE[name][0]) for name in TUNABLE]
+    es = cma.CMAEvolutionStrategy(start, settings.sigma,
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
     history = []

@@ -32,18 +32,20 @@ STANCE_HEIGHT = 0.02  # m: a foot this close to its lowest point is levelled as 
 SWING_WEIGHT = 0.05   # weight of the neutral (zero) inversion in swing against level in stance
 
 
-# Gains of the default walk that `gaitsim tune` may change: name -> (default, low, high).
+# Gains of the default walk that `gaitsim tune` may change: name -> (default, low, high).  The
+# defaults are where a first CMA-ES search without any support ended (docs/walking.md).
 TUNABLE = {
-    "delta": (2.0, 0.1, 20.0),                 # yaw, the paper's delta [rad/rad]
-    "psi_z": (2e4, 2e3, 2e5), "eta_z": (2e3, 2e2, 2e4),            # virtual vertical support
-    "psi_pitch": (2e3, 2e2, 2e4), "eta_pitch": (200.0, 20.0, 2e3),  # virtual pitch support
-    "psi_roll": (2e3, 2e2, 2e4), "eta_roll": (200.0, 20.0, 2e3),    # virtual roll support
+    "delta": (1.60, 0.1, 20.0),                  # yaw, the paper's delta [rad/rad]
+    "psi_z": (4.43e4, 2e3, 2e5), "eta_z": (7.41e3, 2e2, 2e4),      # virtual vertical support
+    "psi_pitch": (2.46e3, 2e2, 2e4), "eta_pitch": (399.0, 20.0, 2e3),  # virtual pitch support
+    "psi_roll": (7.88e3, 2e2, 2e4), "eta_roll": (92.8, 20.0, 2e3),     # virtual roll support
+    "delta_y": (0.41, 0.02, 5.0), "delta_vy": (0.122, 0.005, 2.0),     # lateral: swing hip
+    "delta_ankle_y": (2.37, 0.1, 10.0),                                # lateral: stance ankle
+    "delta_roll": (1.76, 0.05, 10.0),                                  # roll: stance hip
+    "delta_swing": (0.80, 0.05, 2.0),                                  # swing leg in the world
 }
+STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll", "delta_swing")
 TUNED = Path(__file__).parent / "data" / "tuned_walk.json"
-# The lateral supporting force (psi N/m, eta N s/m): fixed, not tuned.  Tuned for the default
-# subject alone it fell to 4106 / 866 (18 N RMS), and a scaled 1.95 m, 95 kg subject then fell at
-# 7.5 s; at these values both it and a 1.60 m, 55 kg subject walk 20 s (docs/walking.md).
-LATERAL = (1e4, 1.6e3)
 
 
 def tuned_gains() -> dict[str, float]:
@@ -56,22 +58,22 @@ def tuned_gains() -> dict[str, float]:
 
 
 def walk_parameters(gains: dict[str, float]) -> ModelParameters:
-    """The default walk's structure with the given gains.
+    """The default walk's structure with the given gains: all six supporting components off.
 
-    Every external supporting component is off except the lateral force.  Yaw by the paper's
-    algorithm; vertical position, pitch and roll by the virtual support through the legs in
-    support; forward position left to the pattern (the walk keeps its speed within a few per
-    cent; the forward stabilisers made it fall in the tests of docs/walking.md).  No stabiliser yet
-    replaces the lateral force: it stays on and is reported as supporting effort (docs/walking.md).
+    Yaw by the paper's algorithm; vertical position, pitch and roll by the virtual support
+    through the legs in support; lateral balance by the swing hip (the trunk's offset from the
+    stance foot and its lateral speed), the stance ankle and the stance hip (roll), with the
+    swing leg kept in the world frame; forward position left to the pattern (the walk keeps its
+    speed within a few per cent).  docs/walking.md has the equations.
     """
     g = {k: v[0] for k, v in TUNABLE.items()} | gains
     support = SupportingWrench({
-        "x": ForceGains(on=False), "y": ForceGains(psi=LATERAL[0], eta=LATERAL[1], on=True),
+        "x": ForceGains(on=False), "y": ForceGains(on=False),
         "z": ForceGains(psi=g["psi_z"], eta=g["eta_z"], on=False, virtual=True),
         "yaw": TorqueGains(on=False),
         "pitch": TorqueGains(psi=g["psi_pitch"], eta=g["eta_pitch"], on=False, virtual=True),
         "roll": TorqueGains(psi=g["psi_roll"], eta=g["eta_roll"], on=False, virtual=True)})
-    stabilisers = Stabilisers(delta=g["delta"])
+    stabilisers = Stabilisers(**{k: g[k] for k in STABILISER_GAINS})
     return ModelParameters(support=support, stabilisers=stabilisers)
 
 
