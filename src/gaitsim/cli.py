@@ -205,7 +205,7 @@ def parser() -> argparse.ArgumentParser:
     walk.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (10)")
     walk.add_argument("--out", help="results folder (default results/walk)")
     walk.add_argument("--support", help="the supporting components applied from outside, e.g. "
-                      "x,y,z,yaw,pitch,roll, or none (default: y)")
+                      "x,y,z,yaw,pitch,roll, or none (default: none)")
     walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
                       "without the trunk sway correction that centres the needed COP (balance.py)")
     _integrator_options(walk)
