@@ -149,6 +149,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                   f"{np.median(costs):.3f} ({time.perf_counter() - start:.0f} s)", file=log)
     best = es.result.xbest
     return {"gains": _gains(best), "cost": float(es.result.fbest), "history": history,
+            "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": workers, "weights": {"fall": FALL_WEIGHT,
                                                        "effort": EFFORT_WEIGHT,
