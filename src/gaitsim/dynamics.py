@@ -198,10 +198,11 @@ class Model:
             d qddot/dqdot ~ M^-1 (sum_i J_i^T dF_i/dv J_i - D),
 
         F_i the contact law at point i (position p, velocity v, Jacobian J_i), K and D the
-        diagonal stiffness and damping of the driving torques and of the supporting wrench where
-        it is on.  CVODES needs the Jacobian only for its Newton iterations; the error test on f
-        sets the accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
-        stabilisers' and the virtual support's dependence on the state) changes results only
+        stiffness and damping of the driving torques, of the supporting wrench where it is on,
+        and of the virtual support (its gains through the legs' map from wrench to torques, the
+        map held fixed).  CVODES needs the Jacobian only for its Newton iterations; the error
+        test on f sets the accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
+        stabilisers' dependence on the state) changes results only
         within the tolerance, and halves the compile time against the exact Jacobian
         (docs/model.md).  The blocks for t and p are declared zero: gaitsim never asks for
         sensitivities.
@@ -234,10 +235,19 @@ class Model:
         slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
         stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"]))
         damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"]))
+        forces = []
         for i in range(N_POINTS):
             by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
             stiffness += jac[i].T @ by_position @ jac[i]
             damping += jac[i].T @ by_velocity @ jac[i]
+            forces.append(point_force(pos[:, i], vel[:, i], *ca.vertsplit(b["contact"])))
+        weights, _ = _feet(pos, b["contact_on"] * ca.horzcat(*forces))
+        wanted = ca.MX.sym("W", 6)  # the virtual torques are linear in the wanted wrench
+        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
+        mapping = ca.substitute(ca.jacobian(virtual, wanted), wanted, ca.DM.zeros(6))
+        joints = ca.vertcat(ca.MX(6, 6), mapping)  # generalized forces of the legs' joints
+        stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
+        damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
         return [self.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
 
     def output_function(self) -> ca.Function:
