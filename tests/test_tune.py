@@ -1,13 +1,21 @@
-"""`gaitsim tune`: one small generation runs end to end, from the shipped gains, in bounds."""
+"""`gaitsim tune`: one small generation runs end to end, from the shipped gains, in bounds, and
+the cost it reports is the cost of the gains it returns."""
 
-from gaitsim.tune import TuneSettings, tune
+import numpy as np
+import pytest
+
+from gaitsim import tune as tuning
 from gaitsim.walking import TUNABLE, tuned_gains
 
 
 def test_one_generation_from_the_shipped_gains(compiled):
-    settings = TuneSettings(duration=0.3, generations=1, popsize=2, variations=(("k", 0.8),))
-    found = tune(None, settings, workers=1)
+    settings = tuning.TuneSettings(duration=0.3, generations=1, popsize=2,
+                                   variations=(("k", 0.8),))
+    found = tuning.tune(None, settings, workers=1)
     assert found["start"] == tuned_gains()
     assert len(found["history"]) == 1 and found["cost"] >= 0.0
     for name, value in found["gains"].items():
         assert TUNABLE[name][1] <= value <= TUNABLE[name][2]
+    tuning._setup(None, settings)  # the same judgement, in this process
+    z = np.array([np.log(found["gains"][name] / TUNABLE[name][0]) for name in TUNABLE])
+    assert tuning.cost(z) == pytest.approx(found["cost"], rel=1e-6)

@@ -152,8 +152,7 @@ class Model:
         coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
         target, dtarget = fourier_targets(b["t0"] + t, b["period"], coefficients)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
-        forces = ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i], *ca.vertsplit(
-            b["contact"])) for i in range(N_POINTS)])
+        forces = _contact_forces(pos, vel, b)
         weights, feet_y = _feet(pos, forces)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
                                  b["stabilisers"], feet_y)
@@ -235,14 +234,14 @@ class Model:
         slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
         stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"]))
         damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"]))
-        forces = []
         for i in range(N_POINTS):
             by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
             stiffness += jac[i].T @ by_position @ jac[i]
             damping += jac[i].T @ by_velocity @ jac[i]
-            forces.append(point_force(pos[:, i], vel[:, i], *ca.vertsplit(b["contact"])))
-        weights, _ = _feet(pos, b["contact_on"] * ca.horzcat(*forces))
-        wanted = ca.MX.sym("W", 6)  # the virtual torques are linear in the wanted wrench
+        weights, _ = _feet(pos, _contact_forces(pos, vel, b))
+        # The virtual torques are linear in the wanted wrench W; their MX Jacobian still names
+        # W, which is therefore set to zero.
+        wanted = ca.MX.sym("W", 6)
         virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
         mapping = ca.substitute(ca.jacobian(virtual, wanted), wanted, ca.DM.zeros(6))
         joints = ca.vertcat(ca.MX(6, 6), mapping)  # generalized forces of the legs' joints
@@ -279,6 +278,13 @@ class Model:
                     "patterns/pattern.py"):
             h.update((here / src).read_bytes())
         return h.hexdigest()[:20]
+
+
+def _contact_forces(pos, vel, b: dict):
+    """The ground's force (3 x 10) on each contact point, from the split parameter vector b."""
+    return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],
+                                                      *ca.vertsplit(b["contact"]))
+                        for i in range(N_POINTS)])
 
 
 def _feet(pos, forces):
@@ -378,7 +384,7 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
     with open(folder / f"{lib.stem}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # one builder at a time; the others then load its result
         if not lib.exists():
-            print(f"gaitsim: compiling the model (once per subject, ~15 s) into {lib}", file=log)
+            print(f"gaitsim: compiling the model (once per subject, ~10 s) into {lib}", file=log)
             _build(model, cc, lib)
             built = time.perf_counter() - start
     return CompiledModel(model, ca.external("dae", str(lib)), ca.external("outputs", str(lib)),

@@ -49,12 +49,6 @@ class TuneSettings:
         check(self, "tune.")
 
 
-def _names():
-    from .walking import TUNABLE
-
-    return list(TUNABLE)
-
-
 def _gains(z: np.ndarray) -> dict[str, float]:
     from .walking import TUNABLE
 
