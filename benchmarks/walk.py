@@ -1,9 +1,10 @@
 """Benchmark: the default 10 s walk at the default tolerance, and its convergence.
 
-Prints wall time and real-time factor at rtol = atol = 1e-6, and how much the vertical GRF
+Prints wall time and real-time factor at the default rtol = atol, and how much the vertical GRF
 changes when the tolerances are ten times tighter (largest difference over the walk, as a
 percentage of the peak): the paper changed its integrator settings until results stayed the
-same.  Targets (issue 4): >= 100x real time on one core, GRF change < 1 % of its peak.
+same.  Ten times looser is the baseline the ratio of wall times is against.  Targets
+(issue 4): >= 100x real time on one core, GRF change < 1 % of its peak.
 
     python benchmarks/walk.py [--duration 10]
 """
@@ -30,8 +31,9 @@ def main():
     params = default_walk_parameters()
     pattern = fit_to_subject(default_pattern(), model, params.contact.k)
     x0 = initial_state(pattern, model, params.contact.k)
+    default = IntegratorSettings().rtol
     runs = {}
-    for tol in (1e-6, 1e-7, 1e-4):
+    for tol in (default, default / 10, default * 10):
         settings = IntegratorSettings(rtol=tol, atol=tol)
         simulate(compiled, x0, params, pattern, 0.1, settings, progress=False)  # warm up
         result = simulate(compiled, x0, params, pattern, args.duration, settings,
@@ -42,16 +44,14 @@ def main():
               f"{result.wall_seconds:.2f} s wall = {simulated / result.wall_seconds:.1f}x real "
               f"time, {result.solver_stats['nsteps']} steps, "
               f"{result.solver_stats['n_call_jacF']} Jacobians")
-    base, tight = runs[1e-6].grf[:, :, 2], runs[1e-7].grf[:, :, 2]
-    n = min(len(base), len(tight))
-    change = np.max(np.abs(base[:n] - tight[:n])) / np.max(np.abs(tight[:n]))
-    loose = runs[1e-4].grf[:n, :, 2]
-    print(f"GRF change, rtol 1e-6 -> 1e-7: {100 * change:.4f} % of the peak")
-    print(f"GRF change, rtol 1e-6 -> 1e-4: "
-          f"{100 * np.max(np.abs(base[:n] - loose[:n])) / np.max(np.abs(tight[:n])):.4f} % of the peak")
-    print(f"ratio of wall times 1e-6 / 1e-4: "
-          f"{runs[1e-6].wall_seconds / runs[1e-4].wall_seconds:.2f}")
-
+    base = runs[default].grf[:, :, 2]
+    for other in (default / 10, default * 10):
+        grf = runs[other].grf[:, :, 2]
+        n = min(len(base), len(grf))
+        change = np.max(np.abs(base[:n] - grf[:n])) / np.max(np.abs(grf[:n]))
+        print(f"GRF change, rtol {default:g} -> {other:g}: {100 * change:.4f} % of the peak")
+    print(f"ratio of wall times {default:g} / {default * 10:g}: "
+          f"{runs[default].wall_seconds / runs[default * 10].wall_seconds:.2f}")
 
 if __name__ == "__main__":
     main()

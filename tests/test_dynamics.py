@@ -140,12 +140,15 @@ def test_two_runs_identical(standing, compiled):
                                                                   standing.point_forces)
 
 
+BUDGET = 15  # steps per ms: the 2 cm drop's impact needs 16-25 in its millisecond (rtol 1e-5)
+
+
 def test_solver_failure_keeps_results(compiled):
     """A 2 cm drop with too few steps allowed per sample: the run fails at the impact and keeps
     every sample before it, also those of the failing chunk."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
-    settings = IntegratorSettings(max_steps=25, chunk=0.02)
+    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.02)
     result = simulate(compiled, x0, params, pattern, 1.0, settings, progress=False)
     assert result.status == "failed"
     assert "CV_TOO_MUCH_WORK" in result.message
@@ -156,11 +159,11 @@ def test_solver_failure_keeps_results(compiled):
 
 
 def test_step_budget_is_per_millisecond(compiled):
-    """The same 25 steps per ms that fail the drop at 1 kHz results let it finish at 10 Hz:
-    the impact needs more than 25 steps in its millisecond, not in 100 ms."""
+    """The same steps per ms that fail the drop at 1 kHz results let it finish at 10 Hz:
+    the impact needs more than BUDGET steps in its millisecond, not in 100 ms."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
-    settings = IntegratorSettings(max_steps=25, chunk=0.1, sample_rate=10.0)
+    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.1, sample_rate=10.0)
     assert simulate(compiled, x0, params, pattern, 1.0, settings, progress=False).complete
 
 

@@ -51,8 +51,8 @@ class Pattern(Protocol):
 class IntegratorSettings:
     """CVODES (BDF) settings; the defaults keep the ground reactions converged."""
 
-    rtol: float = param(1e-6, "1", 1e-12, 1e-2, "relative tolerance")
-    atol: float = param(1e-6, "state units", 1e-14, 1e-2, "absolute tolerance (m, rad, m/s, rad/s)")
+    rtol: float = param(1e-5, "1", 1e-12, 1e-2, "relative tolerance")
+    atol: float = param(1e-5, "state units", 1e-14, 1e-2, "absolute tolerance (m, rad, m/s, rad/s)")
     max_step: float = param(0.02, "s", 1e-6, 1.0, "largest step the solver may take")
     sample_rate: float = param(1000.0, "Hz", 1.0, 1e5, "rate at which results are recorded")
     chunk: float = param(0.5, "s", 1e-3, 100.0, "integration between two progress reports "
@@ -171,9 +171,11 @@ def _integrate(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: 
     reached = re.findall(r"t = ([-+0-9.eE]+)", said[0])
     done = min(samples - 1, int(float(reached[-1]) / dt)) if reached else 0
     x = np.empty((0, len(x0)))
-    if done > 0:
-        x, again, _ = _integrate(compiled, x0, p, done, dt, settings)
+    if done > 0:  # integrated again on a shorter grid, which may fail earlier still
+        x, again, earlier = _integrate(compiled, x0, p, done, dt, settings)
         stats = {key: stats[key] + again[key] for key in STAT_KEYS}
+        if earlier:
+            return x, stats, earlier
     t0 = float(p[LAYOUT.slices()["t0"]][0])
     return x, stats, _failure(error, said[0], t0, t0 + dt * len(x))
 

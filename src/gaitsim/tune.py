@@ -40,7 +40,7 @@ class TuneSettings:
     popsize: int = param(8, "1", 2, 1000, "candidates per generation")
     sigma: float = param(0.5, "1", 1e-3, 5.0, "initial step on the log scale of the gains")
     seed: int = param(1, "1", 0, 2**31 - 1, "random seed of CMA-ES")
-    rtol: float = param(1e-6, "1", 1e-10, 1e-2, "tolerance of the candidate walks: the "
+    rtol: float = param(1e-5, "1", 1e-10, 1e-2, "tolerance of the candidate walks: the "
                         "default walk's, so that the walk tuned is the walk run")
     variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
