@@ -32,8 +32,9 @@ def main():
     pattern = fit_to_subject(default_pattern(), model, params.contact.k)
     x0 = initial_state(pattern, model, params.contact.k)
     default = IntegratorSettings().rtol
+    tighter, looser = (float(f"{default * f:g}") for f in (0.1, 10))  # 1e-6, not 1e-5 / 10
     runs = {}
-    for tol in (default, default / 10, default * 10):
+    for tol in (default, tighter, looser):
         settings = IntegratorSettings(rtol=tol, atol=tol)
         simulate(compiled, x0, params, pattern, 0.1, settings, progress=False)  # warm up
         result = simulate(compiled, x0, params, pattern, args.duration, settings,
@@ -45,13 +46,13 @@ def main():
               f"time, {result.solver_stats['nsteps']} steps, "
               f"{result.solver_stats['n_call_jacF']} Jacobians")
     base = runs[default].grf[:, :, 2]
-    for other in (default / 10, default * 10):
+    for other in (tighter, looser):
         grf = runs[other].grf[:, :, 2]
         n = min(len(base), len(grf))
         change = np.max(np.abs(base[:n] - grf[:n])) / np.max(np.abs(grf[:n]))
         print(f"GRF change, rtol {default:g} -> {other:g}: {100 * change:.4f} % of the peak")
-    print(f"ratio of wall times {default:g} / {default * 10:g}: "
-          f"{runs[default].wall_seconds / runs[default * 10].wall_seconds:.2f}")
+    print(f"ratio of wall times {default:g} / {looser:g}: "
+          f"{runs[default].wall_seconds / runs[looser].wall_seconds:.2f}")
 
 if __name__ == "__main__":
     main()

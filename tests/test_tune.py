@@ -1,5 +1,6 @@
-"""`gaitsim tune`: one small generation runs end to end, from the shipped gains, in bounds, and
-the cost it reports is the cost of the gains it returns."""
+"""`gaitsim tune`: one small generation runs end to end (a contact variation and a scaled
+subject), from the shipped gains, in bounds, and the cost it reports is the cost of the gains
+it returns."""
 
 import numpy as np
 import pytest
@@ -10,7 +11,7 @@ from gaitsim.walking import TUNABLE, tuned_gains
 
 def test_one_generation_from_the_shipped_gains(compiled):
     settings = tuning.TuneSettings(duration=0.3, generations=1, popsize=2,
-                                   variations=(("k", 0.8),))
+                                   variations=(("k", 0.8),), subjects=((1.95, 95.0),))
     found = tuning.tune(None, settings, workers=1)
     assert found["start"] == tuned_gains()
     assert len(found["history"]) == 1 and found["cost"] >= 0.0

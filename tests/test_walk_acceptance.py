@@ -21,7 +21,7 @@ from gaitsim.simulate import simulate
 from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
 DURATION = 20.0
-LIMIT_REACHED = 50.0  # % of the measured maximum: the default walk reaches 45.6 and 45.2
+LIMIT_REACHED = 50.0  # % of the measured maximum: the default walk reaches 44.9 and 44.7
 
 
 def _walk(compiled, params):
@@ -84,15 +84,11 @@ def test_walks_with_contact_constants_20_percent_off(compiled, name, factor):
     assert abs(s["heading_drift_deg"]) < 10.0
 
 
-SMALL_FALLS = "a 1.60 m, 55 kg subject falls at 14.6 s with the default gains (docs/walking.md)"
-
-
-@pytest.mark.parametrize("height, mass", [
-    pytest.param(1.60, 55.0, marks=pytest.mark.xfail(strict=True, reason=SMALL_FALLS)),
-    (1.95, 95.0)])
+@pytest.mark.parametrize("height, mass", [(1.60, 55.0), (1.95, 95.0), (1.70, 62.0), (1.75, 90.0)])
 def test_scaled_subjects_walk_20_s(height, mass):
-    """The default gains are not the default subject's alone: a larger person (scale_subject)
-    walks the default pattern 20 s too; a smaller one does not yet."""
+    """The default gains are not the default subject's alone: smaller, larger, lighter and
+    heavier people (scale_subject) walk the default pattern 20 s too.  The first two were in
+    the search that found the gains, the other two were not."""
     compiled = compile_model(Model(scale_subject(load_subject(), height, mass)))
     result, s = _walk(compiled, default_walk_parameters())
     assert result.status == "complete", result.message

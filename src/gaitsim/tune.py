@@ -1,10 +1,10 @@
 """`gaitsim tune`: stabiliser and virtual-support gains found by CMA-ES (the `cma` package).
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
-candidate walks with the nominal contact law and with a few contact variations; candidates of a
-generation run in parallel, one process per core.  The cost adds, in this order of weight: how
-early the walk fell, the external supporting effort (RMS per body weight), and the trunk's
-deviation from its pattern.  Gains are searched on a log scale within the bounds of
+candidate walks with the nominal contact law, with a few contact variations, and as a few
+scaled subjects; candidates of a generation run in parallel, one process per core.  The cost
+adds, in this order of weight: how early the walk fell, the external supporting effort (RMS
+per body weight), and the trunk's deviation from its pattern.  Gains are searched on a log scale within the bounds of
 walking.TUNABLE.
 """
 
@@ -44,6 +44,8 @@ class TuneSettings:
                         "default walk's, so that the walk tuned is the walk run")
     variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
+    subjects: tuple = ((1.60, 55.0), (1.95, 95.0))  # (height m, mass kg): scale_subject of the
+    # subject, each walked with the nominal contact law, so that the gains are not one body's
 
     def __post_init__(self):
         check(self, "tune.")
@@ -59,52 +61,67 @@ def _gains(z: np.ndarray) -> dict[str, float]:
     return out
 
 
+def _models(subject_path, settings: TuneSettings) -> dict:
+    """The subject (key None) and its scaled versions (key (height, mass))."""
+    from .body.subject import load_subject, scale_subject
+    from .dynamics import Model
+
+    subject = load_subject(subject_path)
+    return {None: Model(subject)} | {
+        (h, m): Model(scale_subject(subject, h, m)) for h, m in settings.subjects}
+
+
 def _setup(subject_path, settings: TuneSettings) -> None:
-    """Each worker compiles nothing: it loads the cached model once, and fits the pattern and
-    the start to each stiffness k walked (the static penetration depends on it), as a walk
-    with that k does."""
-    from .body.subject import load_subject
-    from .dynamics import Model, compile_model
+    """Each worker compiles nothing: it loads the cached models once, and fits the pattern and
+    the start to each body and stiffness k walked (the static penetration depends on it), as a
+    walk with that k does."""
+    from .dynamics import compile_model
     from .patterns import default_pattern
     from .walking import fit_to_subject, initial_state, walk_parameters
 
-    model = Model(load_subject(subject_path))
-    compiled = compile_model(model, log=open(os.devnull, "w"))
     nominal = walk_parameters({}).contact.k
-    starts = {}
-    for k in {nominal} | {nominal * f for name, f in settings.variations if name == "k"}:
-        pattern = fit_to_subject(default_pattern(), model, k)
-        starts[k] = (pattern, initial_state(pattern, model, k))
+    compiled, starts = {}, {}
+    quiet = open(os.devnull, "w")
+    for key, model in _models(subject_path, settings).items():
+        compiled[key] = compile_model(model, log=quiet)
+        ks = {nominal} | ({nominal * f for name, f in settings.variations if name == "k"}
+                          if key is None else set())
+        for k in ks:
+            pattern = fit_to_subject(default_pattern(), model, k)
+            starts[key, k] = (pattern, initial_state(pattern, model, k))
     _worker.update(compiled=compiled, starts=starts, settings=settings)
 
 
 def cost(z: np.ndarray) -> float:
-    """One candidate's cost: the mean over the nominal walk and the contact variations."""
+    """One candidate's cost: the mean over the nominal walk, the contact variations and the
+    scaled subjects."""
     from dataclasses import replace
 
     from .walking import walk_parameters
 
     params = walk_parameters(_gains(z))
-    runs = [params] + [replace(params, contact=replace(params.contact, **{
-        name: getattr(params.contact, name) * factor})) for name, factor in
-        _worker["settings"].variations]
-    return float(np.mean([_walk_cost(p) for p in runs]))
+    settings: TuneSettings = _worker["settings"]
+    runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
+        name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
+    runs += [(tuple(body), params) for body in settings.subjects]
+    return float(np.mean([_walk_cost(body, p) for body, p in runs]))
 
 
-def _walk_cost(params) -> float:
-    """Fall, external effort and deviation of one walk."""
+def _walk_cost(body, params) -> float:
+    """Fall, external effort and deviation of one walk of a body (None: the subject)."""
     from .body.biomod import GRAVITY
     from .simulate import IntegratorSettings, simulate
     from .walking import Fall
 
     w = _worker
     s: TuneSettings = w["settings"]
-    pattern, x0 = w["starts"][params.contact.k]
-    result = simulate(w["compiled"], x0, params, pattern, s.duration,
+    compiled = w["compiled"][body]
+    pattern, x0 = w["starts"][body, params.contact.k]
+    result = simulate(compiled, x0, params, pattern, s.duration,
                       IntegratorSettings(rtol=s.rtol, atol=s.rtol),
                       progress=False, stop=Fall())
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
-    weight = w["compiled"].model.subject.segment_mass * GRAVITY
+    weight = compiled.model.subject.segment_mass * GRAVITY
     effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / weight
     error = result.targets[:, :6] - result.q[:, :6]
     deviation = np.sqrt(np.mean(error[:, :3] ** 2)) + np.sqrt(np.mean(error[:, 3] ** 2))
@@ -118,10 +135,10 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
     """Run CMA-ES; return the best gains with the history of how they were found."""
     import cma
 
-    from .dynamics import Model, compile_model
-    from .body.subject import load_subject
+    from .dynamics import compile_model
 
-    compile_model(Model(load_subject(subject_path)))  # build the cache once, before the workers
+    for model in _models(subject_path, settings).values():
+        compile_model(model)  # build the caches once, before the workers
     workers = workers or os.cpu_count() or 1
     from .walking import TUNABLE, tuned_gains
 
