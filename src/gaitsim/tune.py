@@ -4,8 +4,8 @@ The paper chose delta 'in the next few simulations'; here an evolution strategy 
 candidate walks with the nominal contact law, with a few contact variations, and as a few
 scaled subjects; candidates of a generation run in parallel, one process per core.  The cost
 adds, in this order of weight: how early the walk fell, the external supporting effort (RMS
-per body weight), and the trunk's deviation from its pattern.  Gains are searched on a log scale within the bounds of
-walking.TUNABLE.
+per body weight), and the trunk's deviation from its pattern.  Gains are searched on a log
+scale within the bounds of walking.TUNABLE.
 """
 
 from __future__ import annotations
