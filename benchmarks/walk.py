@@ -54,5 +54,6 @@ def main():
     print(f"ratio of wall times {default:g} / {looser:g}: "
           f"{runs[default].wall_seconds / runs[looser].wall_seconds:.2f}")
 
+
 if __name__ == "__main__":
     main()
