@@ -2,7 +2,9 @@
 
 import json
 
-from gaitsim.cli import main
+import pytest
+
+from gaitsim.cli import _scaled_bodies, main
 
 FILES = {"states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
          "summary.json", "model.bioMod", "grf.png"}
@@ -84,3 +86,16 @@ def test_walk_support_names_what_acts_from_outside(tmp_path, compiled):
 
 def test_walk_empty_support_list_exits_2(tmp_path):
     assert main(["walk", "--support", ",", "--out", str(tmp_path / "w"), "--quiet"]) == 2
+
+
+@pytest.mark.parametrize("value", ["1.6x", "tallxheavy", "1.6x-55", "1.6x55,nan x 3"])
+def test_tune_bad_scaled_subjects_exit_2(tmp_path, capsys, value):
+    out = tmp_path / "t.json"
+    assert main(["tune", "--scaled", value, "--out", str(out)]) == 2
+    assert not out.exists()
+    assert "--scaled" in capsys.readouterr().err
+
+
+def test_tune_scaled_subjects_are_read():
+    assert _scaled_bodies("1.60x55,1.95x95") == ((1.6, 55.0), (1.95, 95.0))
+    assert _scaled_bodies("none") == ()

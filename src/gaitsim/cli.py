@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -102,14 +103,32 @@ def _walk(args) -> int:
 def _tune(args) -> int:
     from .tune import TuneSettings, tune, write
 
+    scaled = {} if args.scaled is None else {"subjects": _scaled_bodies(args.scaled)}
     settings = TuneSettings(duration=args.duration, generations=args.generations,
-                            popsize=args.popsize, seed=args.seed)
+                            popsize=args.popsize, seed=args.seed, **scaled)
     found = tune(args.subject, settings, args.workers)
     write(found, args.out)
     print(f"best cost {found['cost']:.3f}: " + ", ".join(
         f"{k} {v:.4g}" for k, v in found["gains"].items()))
     print(f"wrote {args.out}")
     return 0
+
+
+def _scaled_bodies(text: str) -> tuple:
+    """--scaled "1.60x55,1.95x95" -> ((1.6, 55.0), (1.95, 95.0)); "none" -> ()."""
+    if text.strip() == "none":
+        return ()
+    bodies = []
+    for item in text.split(","):
+        try:
+            height, mass = (float(v) for v in item.split("x"))
+        except ValueError:
+            raise InputError(f"expected HEIGHTxMASS (m, kg) items or none, got {item!r}",
+                             where="--scaled") from None
+        if not all(math.isfinite(v) and v > 0 for v in (height, mass)):
+            raise InputError(f"height and mass must be positive, got {item!r}", where="--scaled")
+        bodies.append((height, mass))
+    return tuple(bodies)
 
 
 def _with_support(params, names: str | None):
@@ -218,6 +237,9 @@ def parser() -> argparse.ArgumentParser:
     tune.add_argument("--popsize", type=int, default=8, help="candidates per generation (8)")
     tune.add_argument("--seed", type=int, default=1, help="random seed (1)")
     tune.add_argument("--workers", type=int, help="processes (default: one per core)")
+    tune.add_argument("--scaled", help="scaled subjects each candidate also walks, "
+                      "HEIGHTxMASS in m and kg, comma-separated, or none (default: "
+                      "TuneSettings.subjects, 1.60x55,1.95x95)")
     tune.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tune.set_defaults(func=_tune)
 
