@@ -59,8 +59,8 @@ class IntegratorSettings:
                          "(each restarts the BDF method at order 1)")
     max_steps: int = param(5000, "steps/ms", 1, 1e9, "most steps the solver may take per "
                            "millisecond simulated, counted between two result samples (a "
-                           "walk needs under 100, its first millisecond up to about 2,600; a chattering "
-                           "or falling model fails in seconds instead of grinding on)")
+                           "walk needs under 100, its first millisecond up to about 2,600; a "
+                           "chattering or falling model fails in seconds instead of grinding on)")
 
     def __post_init__(self):
         check(self, "integrator.")
