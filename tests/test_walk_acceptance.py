@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from gaitsim.analysis.gait import summary
-from gaitsim.analysis.validation import compare, stances
+from gaitsim.analysis.validation import against_plates
 from gaitsim.body.biomod import GRAVITY
 from gaitsim.body.subject import load_subject, scale_subject
 from gaitsim.dynamics import Model, compile_model
@@ -48,29 +48,29 @@ def test_default_walk_20_s(default_walk):
     assert np.all(result.supporting_wrench == 0.0)
 
 
-def _grf_agreement(result, weight: float, shared_data) -> dict:
+@pytest.fixture(scope="module")
+def grf_agreement(default_walk, compiled, shared_data) -> dict:
     """Vertical GRF of the walk's stances from 2.5 s on against subject01's force plates."""
+    result = default_walk[0]
     plates = read_force_plates(shared_data / "opensim_subject01_treadmill"
                                / "subject01_walk1_grf_15s.mot")
-    simulated = {f: stances(result.t, result.grf[:, i, 2], 2.5) for i, f in enumerate("rl")}
-    measured = {f: stances(plates.time, plates.vertical[f]) for f in "rl"}
-    return compare(simulated, measured, weight, 72.6 * GRAVITY)
+    return against_plates(result.t, {f: result.grf[:, i, 2] for i, f in enumerate("rl")},
+                          plates, compiled.model.subject.segment_mass * GRAVITY,
+                          72.6 * GRAVITY, 2.5)
 
 
-def test_default_walk_grf_against_subject01(default_walk, compiled, shared_data):
+def test_default_walk_grf_against_subject01(grf_agreement):
     """A guard on what was reached (docs/walking.md, 'Against measured force plates'): the
     largest difference over the normalised stance, per foot, and the shape."""
-    weight = compiled.model.subject.segment_mass * GRAVITY
-    for foot, c in _grf_agreement(default_walk[0], weight, shared_data).items():
+    for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
         assert c["pearson_r"] > 0.88, foot
 
 
 @pytest.mark.xfail(strict=True, reason="the paper's 15 % is not reached yet (docs/walking.md)")
-def test_default_walk_grf_within_the_papers_15_percent(default_walk, compiled, shared_data):
-    weight = compiled.model.subject.segment_mass * GRAVITY
-    for c in _grf_agreement(default_walk[0], weight, shared_data).values():
+def test_default_walk_grf_within_the_papers_15_percent(grf_agreement):
+    for c in grf_agreement.values():
         assert c["max_difference_percent_of_max"] < 15.0
 
 

@@ -159,7 +159,7 @@ def _validate(args) -> int:
 
     import numpy as np
 
-    from .analysis.validation import compare, figure, stances
+    from .analysis.validation import against_plates, figure
     from .atomic import write_text
     from .body.biomod import GRAVITY
     from .body.subject import subject_from_dict
@@ -176,11 +176,9 @@ def _validate(args) -> int:
     sim = np.genfromtxt(grf_csv, delimiter=",", names=True)
     doc = json.loads((folder / "summary.json").read_text())
     sim_weight = subject_from_dict(doc["parameters"]["subject"]).segment_mass * GRAVITY
-    plates = read_force_plates(args.grf)
-    meas_weight = args.mass * GRAVITY
-    simulated = {f: stances(sim["time"], sim[f"{f}_Fz"], args.skip) for f in ("r", "l")}
-    measured = {f: stances(plates.time, plates.vertical[f]) for f in ("r", "l")}
-    result = compare(simulated, measured, sim_weight, meas_weight)
+    result = against_plates(sim["time"], {f: sim[f"{f}_Fz"] for f in ("r", "l")},
+                            read_force_plates(args.grf), sim_weight, args.mass * GRAVITY,
+                            args.skip)
     for foot, c in result.items():
         if c:
             print(f"{foot}: max difference {c['max_difference_percent_of_max']:.1f} % of the "

@@ -20,6 +20,7 @@ from multiprocessing import get_context
 import numpy as np
 
 from .parameters import check, param
+from .simulate import IntegratorSettings
 
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
@@ -40,8 +41,9 @@ class TuneSettings:
     popsize: int = param(8, "1", 2, 1000, "candidates per generation")
     sigma: float = param(0.5, "1", 1e-3, 5.0, "initial step on the log scale of the gains")
     seed: int = param(1, "1", 0, 2**31 - 1, "random seed of CMA-ES")
-    rtol: float = param(1e-5, "1", 1e-10, 1e-2, "tolerance of the candidate walks: the "
-                        "default walk's, so that the walk tuned is the walk run")
+    rtol: float = param(IntegratorSettings().rtol, "1", 1e-10, 1e-2, "tolerance of the "
+                        "candidate walks: the default walk's, so that the walk tuned is the "
+                        "walk run")
     variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
     subjects: tuple = ((1.60, 55.0), (1.95, 95.0))  # (height m, mass kg): scale_subject of the
@@ -80,13 +82,12 @@ def _setup(subject_path, settings: TuneSettings) -> None:
     from .walking import fit_to_subject, initial_state, walk_parameters
 
     nominal = walk_parameters({}).contact.k
+    varied = {nominal * f for name, f in settings.variations if name == "k"}
     compiled, starts = {}, {}
     quiet = open(os.devnull, "w")
     for key, model in _models(subject_path, settings).items():
         compiled[key] = compile_model(model, log=quiet)
-        ks = {nominal} | ({nominal * f for name, f in settings.variations if name == "k"}
-                          if key is None else set())
-        for k in ks:
+        for k in {nominal} | (varied if key is None else set()):  # scaled bodies: nominal k
             pattern = fit_to_subject(default_pattern(), model, k)
             starts[key, k] = (pattern, initial_state(pattern, model, k))
     _worker.update(compiled=compiled, starts=starts, settings=settings)
@@ -110,7 +111,7 @@ def cost(z: np.ndarray) -> float:
 def _walk_cost(body, params) -> float:
     """Fall, external effort and deviation of one walk of a body (None: the subject)."""
     from .body.biomod import GRAVITY
-    from .simulate import IntegratorSettings, simulate
+    from .simulate import simulate
     from .walking import Fall
 
     w = _worker

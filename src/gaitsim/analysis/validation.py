@@ -53,6 +53,15 @@ def compare(simulated: dict, measured: dict, sim_weight: float, meas_weight: flo
     return out
 
 
+def against_plates(t: np.ndarray, fz: dict, plates, sim_weight: float, meas_weight: float,
+                   skip_before: float) -> dict:
+    """compare() of a walk's stances (fz: foot -> vertical force [N] at times t, stances
+    starting after skip_before) with every stance of force plates (patterns.forceplates)."""
+    simulated = {f: stances(t, fz[f], skip_before) for f in FOOT}
+    measured = {f: stances(plates.time, plates.vertical[f]) for f in FOOT}
+    return compare(simulated, measured, sim_weight, meas_weight)
+
+
 def figure(comparison: dict) -> Figure:
     """Mean simulated stance against the measured mean and its spread, per foot."""
     fig = Figure(figsize=(9, 4), layout="constrained")
