@@ -32,7 +32,7 @@ def main():
     pattern = fit_to_subject(default_pattern(), model, params.contact.k)
     x0 = initial_state(pattern, model, params.contact.k)
     default = IntegratorSettings().rtol
-    tighter, looser = (float(f"{default * f:g}") for f in (0.1, 10))  # 1e-6, not 1e-5 / 10
+    tighter, looser = (float(f"{default * f:g}") for f in (0.1, 10))  # 5e-7, not 5e-6 / 10
     runs = {}
     for tol in (default, tighter, looser):
         settings = IntegratorSettings(rtol=tol, atol=tol)

@@ -140,7 +140,8 @@ def test_two_runs_identical(standing, compiled):
                                                                   standing.point_forces)
 
 
-BUDGET = 15  # steps per ms: the 2 cm drop's impact needs 16-25 in its millisecond (rtol 1e-5)
+BUDGET = 15  # steps per ms: the 2 cm drop's impact needs 16-25 in its millisecond at rtol 1e-5
+LOOSE = {"rtol": 1e-5, "atol": 1e-5}  # (at the default 5e-6 its first millisecond needs 19-20)
 
 
 def test_solver_failure_keeps_results(compiled):
@@ -148,7 +149,7 @@ def test_solver_failure_keeps_results(compiled):
     every sample before it, also those of the failing chunk."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
-    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.02)
+    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.02, **LOOSE)
     result = simulate(compiled, x0, params, pattern, 1.0, settings, progress=False)
     assert result.status == "failed"
     assert "CV_TOO_MUCH_WORK" in result.message
@@ -163,7 +164,7 @@ def test_step_budget_is_per_millisecond(compiled):
     the impact needs more than BUDGET steps in its millisecond, not in 100 ms."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
-    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.1, sample_rate=10.0)
+    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.1, sample_rate=10.0, **LOOSE)
     assert simulate(compiled, x0, params, pattern, 1.0, settings, progress=False).complete
 
 

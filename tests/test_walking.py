@@ -137,6 +137,21 @@ def test_short_walk_does_not_fall(short_walk):
     assert np.all(result.supporting_wrench == 0.0)  # nothing from outside
 
 
+def test_newton_converges_through_the_start(compiled):
+    """The start drops the body onto one forefoot while the other foot's support weight
+    changes: the Newton Jacobian holds the virtual support's hand-over between the feet.
+    Without it Newton failed on 1,156 of the first 10 ms's 3,428 steps."""
+    model = compiled.model
+    params = default_walk_parameters()
+    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
+    x0 = initial_state(pattern, model, params.contact.k)
+    result = simulate(compiled, x0, params, pattern, 0.01, progress=False)
+    stats = result.solver_stats
+    assert result.complete, result.message
+    assert stats["nsteps"] < 500
+    assert stats["nncfails"] < 0.05 * stats["nsteps"]
+
+
 def test_fall_is_detected_and_kept(compiled):
     """Without any support or stabiliser the model falls; results stop at the fall."""
     model = compiled.model

@@ -38,6 +38,7 @@ from .patterns.pattern import fourier_targets
 
 N_HARMONICS_MAX = 12  # Fourier harmonics the compiled function can take (fewer are zero-padded)
 N_POINTS = 10
+_FEET = (slice(0, N_POINTS // 2), slice(N_POINTS // 2, N_POINTS))  # contact points: right, left
 OUTPUT_BATCH = 256  # samples per call of the mapped output function
 N_LANDMARKS = 3
 # What the output function stacks per sample: name and shape (column-major inside the stack).
@@ -198,16 +199,18 @@ class Model:
 
         F_i the contact law at point i (position p, velocity v, Jacobian J_i), K and D the
         stiffness and damping of the driving torques, of the supporting wrench where it is on,
-        and of the virtual support (its gains through the legs' map from wrench to torques, the
-        map held fixed).  CVODES needs the Jacobian only for its Newton iterations; the error
+        and of the virtual support: its gains through the legs' map from wrench to torques (the
+        map held fixed), and its hand-over between the legs, which follows the support weights
+        and so the contact forces (without it Newton failed on a third of the start's steps,
+        docs/model.md).  CVODES needs the Jacobian only for its Newton iterations; the error
         test on f sets the accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
-        stabilisers' dependence on the state) changes results only
-        within the tolerance, and halves the compile time against the exact Jacobian
-        (docs/model.md).  The blocks for t and p are declared zero: gaitsim never asks for
+        stabilisers' dependence on the state, the friction's on q through the points'
+        velocities) changes results only within the tolerance, and halves the compile time
+        against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero: gaitsim never asks for
         sensitivities.
         """
         t, x, p = self.symbols
-        parts = ca.Function("parts", [t, x, p], self._newton_parts(x, p)).expand()
+        parts = ca.Function("parts", [t, x, p], self._newton_parts(t, x, p)).expand()
         ts, xs, zs, ps, us = dae.sx_in()
         inverse_mass, stiffness, damping = parts(ts, xs, ps)
         zero, one = ca.SX.zeros(N_Q, N_Q), ca.SX.eye(N_Q)
@@ -223,7 +226,7 @@ class Model:
         return ca.Function("jac_dae", [ts, xs, zs, ps, us, *outs], blocks,
                            [*dae.name_in(), *(f"out_{n}" for n in dae.name_out())], names)
 
-    def _newton_parts(self, x, p):
+    def _newton_parts(self, t, x, p):
         """M^-1 (biorbd's recursive algorithm: a product is cheaper in C than a symbolic solve
         with M), and the stiff forces' slopes with respect to q and qdot (N_Q x N_Q)."""
         q, qdot = x[:N_Q], x[N_Q:]
@@ -234,20 +237,45 @@ class Model:
         slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
         stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"]))
         damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"]))
+        fz_by_q, fz_by_qdot = [ca.MX(1, N_Q), ca.MX(1, N_Q)], [ca.MX(1, N_Q), ca.MX(1, N_Q)]
         for i in range(N_POINTS):
             by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
             stiffness += jac[i].T @ by_position @ jac[i]
             damping += jac[i].T @ by_velocity @ jac[i]
-        weights, _ = _feet(pos, _contact_forces(pos, vel, b))
-        # The virtual torques are linear in the wanted wrench W; their MX Jacobian still names
-        # W, which is therefore set to zero.
-        wanted = ca.MX.sym("W", 6)
-        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
-        mapping = ca.substitute(ca.jacobian(virtual, wanted), wanted, ca.DM.zeros(6))
-        joints = ca.vertcat(ca.MX(6, 6), mapping)  # generalized forces of the legs' joints
+            foot = i // (N_POINTS // 2)
+            fz_by_q[foot] += by_position[2, :] @ jac[i]
+            fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
+        forces = _contact_forces(pos, vel, b)
+        weights, _ = _feet(pos, forces)
+        maps = self._leg_maps(q, qdot, pos, jac)
+        shares = leg_shares(weights)
+        joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1])
         stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
         damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
+        # The hand-over: d(virtual torques)/d(weights) d(weights)/d(foot forces) dFz/dx.
+        coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
+        target, dtarget = fourier_targets(b["t0"] + t, b["period"], coefficients)
+        wanted = b["virtual_on"] * supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6],
+                                                     b["psi"], b["eta"], 1.0)
+        w, fz = ca.MX.sym("w", 2), ca.MX.sym("fz", 2)
+        by_weights = ca.Function("by_weights", [w], [ca.jacobian(ca.vertcat(*leg_shares(w)), w)])
+        by_force = ca.Function("by_force", [fz], [ca.jacobian(
+            ca.vertcat(support_weight(fz[0]), support_weight(fz[1])), fz)])
+        foot_fz = ca.vertcat(*[ca.sum2(forces[2, s]) for s in _FEET])
+        handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_weights(weights) \
+            @ by_force(foot_fz)
+        stiffness[6:, :] += handover @ ca.vertcat(*fz_by_q)
+        damping[6:, :] += handover @ ca.vertcat(*fz_by_qdot)
         return [self.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
+
+    def _leg_maps(self, q, qdot, pos, jac):
+        """Each leg's joint torques (15 x 6) per unit of the wanted wrench W on the trunk: the
+        virtual torques are linear in W, so this is their Jacobian at W = 0."""
+        wanted = ca.MX.sym("W", 6)
+        moment = cartesian_moment(q[3], q[4], wanted[3:])
+        legs = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
+        return [ca.substitute(ca.jacobian(tau[6:], wanted), wanted, ca.DM.zeros(6))
+                for tau in legs]
 
     def output_function(self) -> ca.Function:
         """The quantities results are made of, at one instant, stacked in one column."""
@@ -290,10 +318,8 @@ def _contact_forces(pos, vel, b: dict):
 def _feet(pos, forces):
     """Support weight (right, left) from each foot's vertical force, and each foot's mean
     lateral position [m]."""
-    half = N_POINTS // 2
-    weights = ca.vertcat(support_weight(ca.sum2(forces[2, :half])),
-                         support_weight(ca.sum2(forces[2, half:])))
-    feet_y = ca.vertcat(ca.sum2(pos[1, :half]), ca.sum2(pos[1, half:])) / half
+    weights = ca.vertcat(*[support_weight(ca.sum2(forces[2, s])) for s in _FEET])
+    feet_y = ca.vertcat(*[ca.sum2(pos[1, s]) for s in _FEET]) / (N_POINTS // 2)
     return weights, feet_y
 
 
