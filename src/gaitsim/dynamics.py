@@ -155,13 +155,14 @@ class Model:
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
         forces = _contact_forces(pos, vel, b)
         weights, feet_y = _feet(pos, forces)
+        foot_fz = _foot_fz(forces)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
                                  b["stabilisers"], feet_y)
         drive = driving_torque(q[6:], qdot[6:], target[6:] + offsets, dtarget[6:], b["kappa"],
                                b["nu"])
         law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
-        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
+        virtual = self._virtual_torques(q, qdot, wanted, foot_fz, pos, jac)
         tau = ca.vertcat(support, drive + virtual)
         for i in range(N_POINTS):
             tau += jac[i].T @ forces[:, i]
@@ -170,10 +171,10 @@ class Model:
                 "driving": drive, "support": support, "target": target, "landmarks": landmarks,
                 "weights": weights, "virtual": virtual, "wanted": wanted}
 
-    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac):
+    def _virtual_torques(self, q, qdot, wanted, foot_fz, pos, jac):
         """The legs' joint torques (15) that produce the wanted wrench on the trunk."""
         moment = cartesian_moment(q[3], q[4], wanted[3:])
-        share_r, share_l = leg_shares(weights)
+        share_r, share_l = leg_shares(foot_fz)
         tau_r, tau_l = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
         return (share_r * tau_r + share_l * tau_l)[6:]
 
@@ -246,24 +247,20 @@ class Model:
             fz_by_q[foot] += by_position[2, :] @ jac[i]
             fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
         forces = _contact_forces(pos, vel, b)
-        weights, _ = _feet(pos, forces)
+        foot_fz = _foot_fz(forces)
         maps = self._leg_maps(q, qdot, pos, jac)
-        shares = leg_shares(weights)
+        shares = leg_shares(foot_fz)
         joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1])
         stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
         damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
-        # The hand-over: d(virtual torques)/d(weights) d(weights)/d(foot forces) dFz/dx.
+        # The hand-over: d(virtual torques)/d(shares) d(shares)/d(foot forces) dFz/dx.
         coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
         target, dtarget = fourier_targets(b["t0"] + t, b["period"], coefficients)
         wanted = b["virtual_on"] * supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6],
                                                      b["psi"], b["eta"], 1.0)
-        w, fz = ca.MX.sym("w", 2), ca.MX.sym("fz", 2)
-        by_weights = ca.Function("by_weights", [w], [ca.jacobian(ca.vertcat(*leg_shares(w)), w)])
-        by_force = ca.Function("by_force", [fz], [ca.jacobian(
-            ca.vertcat(support_weight(fz[0]), support_weight(fz[1])), fz)])
-        foot_fz = ca.vertcat(*[ca.sum2(forces[2, s]) for s in _FEET])
-        handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_weights(weights) \
-            @ by_force(foot_fz)
+        fz = ca.MX.sym("fz", 2)
+        by_force = ca.Function("by_force", [fz], [ca.jacobian(ca.vertcat(*leg_shares(fz)), fz)])
+        handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(foot_fz)
         stiffness[6:, :] += handover @ ca.vertcat(*fz_by_q)
         damping[6:, :] += handover @ ca.vertcat(*fz_by_qdot)
         return [self.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
@@ -315,10 +312,15 @@ def _contact_forces(pos, vel, b: dict):
                         for i in range(N_POINTS)])
 
 
+def _foot_fz(forces):
+    """Each foot's vertical contact force [N] (right, left)."""
+    return ca.vertcat(*[ca.sum2(forces[2, s]) for s in _FEET])
+
+
 def _feet(pos, forces):
     """Support weight (right, left) from each foot's vertical force, and each foot's mean
     lateral position [m]."""
-    weights = ca.vertcat(*[support_weight(ca.sum2(forces[2, s])) for s in _FEET])
+    weights = ca.vertcat(*[support_weight(f) for f in ca.vertsplit(_foot_fz(forces))])
     feet_y = ca.vertcat(*[ca.sum2(pos[1, s]) for s in _FEET]) / (N_POINTS // 2)
     return weights, feet_y
 
