@@ -201,14 +201,14 @@ class Model:
         F_i the contact law at point i (position p, velocity v, Jacobian J_i), K and D the
         stiffness and damping of the driving torques, of the supporting wrench where it is on,
         and of the virtual support: its gains through the legs' map from wrench to torques (the
-        map held fixed), and its hand-over between the legs, which follows the support weights
-        and so the contact forces (without it Newton failed on a third of the start's steps,
-        docs/model.md).  CVODES needs the Jacobian only for its Newton iterations; the error
-        test on f sets the accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
+        map held fixed), and its hand-over between the legs, which follows the feet's contact
+        forces (without it Newton failed on a third of the start's steps, docs/model.md).
+        CVODES needs the Jacobian only for its Newton iterations; the error test on f sets the
+        accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
         stabilisers' dependence on the state, the friction's on q through the points'
         velocities) changes results only within the tolerance, and halves the compile time
-        against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero: gaitsim never asks for
-        sensitivities.
+        against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero:
+        gaitsim never asks for sensitivities.
         """
         t, x, p = self.symbols
         parts = ca.Function("parts", [t, x, p], self._newton_parts(t, x, p)).expand()
