@@ -14,6 +14,7 @@ from gaitsim.analysis.gait import summary
 from gaitsim.analysis.validation import against_plates
 from gaitsim.body.biomod import GRAVITY
 from gaitsim.body.subject import load_subject, scale_subject
+from gaitsim.control.scaling import for_body
 from gaitsim.dynamics import Model, compile_model
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.forceplates import read_force_plates
@@ -21,7 +22,8 @@ from gaitsim.simulate import simulate
 from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
 DURATION = 20.0
-LIMIT_REACHED = 50.0  # % of the measured maximum: the default walk reaches 44.9 and 44.7
+LIMIT_REACHED = 55.0  # % of the measured maximum: the default walk reaches 50.5 and 50.2
+# (44.9 and 44.7 with the gains before the body scaling, which let three bodies fall)
 
 
 def _walk(compiled, params):
@@ -84,13 +86,18 @@ def test_walks_with_contact_constants_20_percent_off(compiled, name, factor):
     assert abs(s["heading_drift_deg"]) < 10.0
 
 
-@pytest.mark.parametrize("height, mass", [(1.60, 55.0), (1.95, 95.0), (1.70, 62.0), (1.75, 90.0)])
-def test_scaled_subjects_walk_20_s(height, mass):
-    """The default gains are not the default subject's alone: smaller, larger, lighter and
-    heavier people (scale_subject) walk the default pattern 20 s too.  The first two were in
-    the search that found the gains, the other two were not."""
-    compiled = compile_model(Model(scale_subject(load_subject(), height, mass)))
-    result, s = _walk(compiled, default_walk_parameters())
+@pytest.mark.parametrize("height, mass, lateral", [
+    (1.55, 50.0, 0.5), (1.95, 95.0, 0.5), (1.60, 55.0, 0.5), (1.75, 90.0, 0.5),
+    (1.90, 110.0, 1.5), (1.45, 40.0, 1.5)])
+def test_scaled_subjects_walk_20_s(height, mass, lateral):
+    """The default gains, scaled to the body (control/scaling.py), are not the default
+    subject's alone: smaller, larger, lighter and heavier people (scale_subject) walk the
+    default pattern 20 s too.  1.55 m, 1.95 m and 1.90 m were in the search that found the
+    gains, the others not; the heaviest and the smallest drift sideways by 0.96 and 0.92 m
+    (docs/walking.md), more than the default walk may."""
+    subject = scale_subject(load_subject(), height, mass)
+    compiled = compile_model(Model(subject))
+    result, s = _walk(compiled, for_body(default_walk_parameters(), subject))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
-    assert abs(s["lateral_drift_m"]) < 0.5
+    assert abs(s["lateral_drift_m"]) < lateral

@@ -72,6 +72,7 @@ def _walk(args) -> int:
     from .analysis.gait import format_summary, summary
     from .body.biomod import GRAVITY
     from .body.subject import load_subject
+    from .control.scaling import for_body
     from .dynamics import Model, compile_model
     from .patterns import default_pattern
     from .patterns.pattern import GaitPattern
@@ -83,7 +84,7 @@ def _walk(args) -> int:
     subject = load_subject(args.subject)
     measured = GaitPattern.from_json(args.pattern) if args.pattern else default_pattern()
     settings = _settings(args)
-    params = _with_support(default_walk_parameters(), args.support)
+    params = for_body(_with_support(default_walk_parameters(), args.support), subject)
     out = Path(args.out or "results/walk")
     model = Model(subject)
     compiled = compile_model(model)
@@ -237,7 +238,7 @@ def parser() -> argparse.ArgumentParser:
     tune.add_argument("--workers", type=int, help="processes (default: one per core)")
     tune.add_argument("--scaled", help="scaled subjects each candidate also walks, "
                       "HEIGHTxMASS in m and kg, comma-separated, or none (default: "
-                      "TuneSettings.subjects, 1.60x55,1.95x95)")
+                      "TuneSettings.subjects, 1.55x50,1.95x95,1.90x110)")
     tune.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tune.set_defaults(func=_tune)
 

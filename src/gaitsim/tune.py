@@ -2,7 +2,7 @@
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
 candidate walks with the nominal contact law, with a few contact variations, and as a few
-scaled subjects; candidates of a generation run in parallel, one process per core.  The cost
+scaled subjects (its gains scaled to each body); candidates of a generation run in parallel, one process per core.  The cost
 adds, in this order of weight: how early the walk fell, the external supporting effort (RMS
 per body weight), and the trunk's deviation from its pattern.  Gains are searched on a log
 scale within the bounds of walking.TUNABLE.
@@ -46,8 +46,9 @@ class TuneSettings:
                         "walk run")
     variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
-    subjects: tuple = ((1.60, 55.0), (1.95, 95.0))  # (height m, mass kg): scale_subject of the
-    # subject, each walked with the nominal contact law, so that the gains are not one body's
+    subjects: tuple = ((1.55, 50.0), (1.95, 95.0), (1.90, 110.0))  # (height m, mass kg):
+    # scale_subject of the subject, each walked with the nominal contact law and its gains
+    # scaled to it (control/scaling.py), so that the gains are not one body's
 
     def __post_init__(self):
         check(self, "tune.")
@@ -85,12 +86,14 @@ def _setup(subject_path, settings: TuneSettings) -> None:
     varied = {nominal * f for name, f in settings.variations if name == "k"}
     compiled, starts = {}, {}
     quiet = open(os.devnull, "w")
-    for key, model in _models(subject_path, settings).items():
+    models = _models(subject_path, settings)
+    for key, model in models.items():
         compiled[key] = compile_model(model, log=quiet)
         for k in {nominal} | (varied if key is None else set()):  # scaled bodies: nominal k
             pattern = fit_to_subject(default_pattern(), model, k)
             starts[key, k] = (pattern, initial_state(pattern, model, k))
-    _worker.update(compiled=compiled, starts=starts, settings=settings)
+    _worker.update(compiled=compiled, starts=starts, settings=settings,
+                   reference=models[None].subject)
 
 
 def cost(z: np.ndarray) -> float:
@@ -109,8 +112,10 @@ def cost(z: np.ndarray) -> float:
 
 
 def _walk_cost(body, params) -> float:
-    """Fall, external effort and deviation of one walk of a body (None: the subject)."""
+    """Fall, external effort and deviation of one walk of a body (None: the subject), its
+    gains scaled to that body (control/scaling.py)."""
     from .body.biomod import GRAVITY
+    from .control.scaling import for_body
     from .simulate import simulate
     from .walking import Fall
 
@@ -118,6 +123,7 @@ def _walk_cost(body, params) -> float:
     s: TuneSettings = w["settings"]
     compiled = w["compiled"][body]
     pattern, x0 = w["starts"][body, params.contact.k]
+    params = for_body(params, compiled.model.subject, w["reference"])
     result = simulate(compiled, x0, params, pattern, s.duration,
                       IntegratorSettings(rtol=s.rtol, atol=s.rtol),
                       progress=False, stop=Fall())
