@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from gaitsim.body.subject import load_subject, scale_subject
 from gaitsim.cli import _scaled_bodies, main
 
 FILES = {"states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
@@ -58,6 +59,31 @@ def test_walk_writes_summary_and_plots(tmp_path, compiled, shared_data):
     assert main(["validate", str(out), "--grf", str(grf), "--mass", "72.6", "--skip", "1.0"]) == 0
     feet = json.loads((out / "grf_validation.json").read_text())["feet"]
     assert feet["r"]["pearson_r"] > 0.7 and feet["l"]["pearson_r"] > 0.7
+
+
+def test_walk_of_a_scaled_subject_scales_its_gains(tmp_path):
+    """--height and --mass walk the average male scaled to that body, with the gains scaled to
+    it (control/scaling.py): the summary records both."""
+    out = tmp_path / "small"
+    assert main(["walk", "--height", "1.55", "--mass", "50", "--duration", "0.5",
+                 "--out", str(out), "--quiet"]) == 0
+    parameters = json.loads((out / "summary.json").read_text())["parameters"]
+    subject = load_subject()
+    small = scale_subject(subject, 1.55, 50.0)
+    m, length = small.segment_mass / subject.segment_mass, 1.55 / subject.height
+    assert parameters["subject"]["height"] == 1.55 and parameters["subject"]["mass"] == 50.0
+    knee = parameters["model"]["driving"]["gains"]["knee_flexion_r"]
+    assert knee["kappa"] == pytest.approx(3000.0 * m * length, rel=1e-12)
+    assert knee["nu"] == pytest.approx(40.0 * m * length ** 1.5, rel=1e-12)
+
+
+@pytest.mark.parametrize("option, value", [("--height", "0"), ("--height", "nan"),
+                                           ("--mass", "-50"), ("--mass", "1000")])
+def test_walk_body_out_of_bounds_exits_2(tmp_path, capsys, option, value):
+    out = tmp_path / "w"
+    assert main(["walk", option, value, "--out", str(out), "--quiet"]) == 2
+    assert not out.exists()
+    assert option in capsys.readouterr().err
 
 
 def test_walk_bad_support_name_exits_2(tmp_path, capsys):

@@ -12,13 +12,30 @@ from .errors import InputError
 EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED = 2, 1, 130
 
 
-def _model(args) -> int:
+BODY_BOUNDS = {"height": (0.5, 2.5), "mass": (10.0, 300.0)}  # m, kg: --height, --mass
+
+
+def _subject(args):
+    """The subject TOML (default: the average male), scaled to --height and --mass if given."""
     from .body.subject import load_subject, scale_subject
-    from .body.table import table1
 
     subject = load_subject(args.subject)
-    if args.height is not None or args.mass is not None:
-        subject = scale_subject(subject, args.height or subject.height, args.mass or subject.mass)
+    asked = {name: getattr(args, name) for name in BODY_BOUNDS}
+    for name, value in asked.items():
+        low, high = BODY_BOUNDS[name]
+        if value is not None and not (math.isfinite(value) and low <= value <= high):
+            raise InputError(f"must be between {low:g} and {high:g}, got {value!r}",
+                             where=f"--{name}")
+    if all(value is None for value in asked.values()):
+        return subject
+    return scale_subject(subject, subject.height if asked["height"] is None else asked["height"],
+                         subject.mass if asked["mass"] is None else asked["mass"])
+
+
+def _model(args) -> int:
+    from .body.table import table1
+
+    subject = _subject(args)
     print(table1(subject))
     if args.biomod:
         from .atomic import write_text
@@ -71,7 +88,6 @@ def _simulate(args) -> int:
 def _walk(args) -> int:
     from .analysis.gait import format_summary, summary
     from .body.biomod import GRAVITY
-    from .body.subject import load_subject
     from .control.scaling import for_body
     from .dynamics import Model, compile_model
     from .patterns import default_pattern
@@ -81,7 +97,7 @@ def _walk(args) -> int:
     from .viz.plots import grf_figure, hip_flexion_figure
     from .walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
-    subject = load_subject(args.subject)
+    subject = _subject(args)
     measured = GaitPattern.from_json(args.pattern) if args.pattern else default_pattern()
     settings = _settings(args)
     params = for_body(_with_support(default_walk_parameters(), args.support), subject)
@@ -195,6 +211,14 @@ def _validate(args) -> int:
     return 0
 
 
+def _body_options(command) -> None:
+    (low_h, high_h), (low_m, high_m) = BODY_BOUNDS["height"], BODY_BOUNDS["mass"]
+    command.add_argument("--height", type=float, help=f"scale the subject to this height [m] "
+                         f"({low_h:g}-{high_h:g}): lengths in proportion")
+    command.add_argument("--mass", type=float, help=f"scale the subject to this mass [kg] "
+                         f"({low_m:g}-{high_m:g}): diameters so that the segments weigh it")
+
+
 def parser() -> argparse.ArgumentParser:
     from .patterns import command as fit_command
 
@@ -203,8 +227,7 @@ def parser() -> argparse.ArgumentParser:
 
     model = sub.add_parser("model", help="print the Table 1 figures of a subject")
     model.add_argument("subject", nargs="?", help="subject TOML (default: the average male)")
-    model.add_argument("--height", type=float, help="scale to this height [m]")
-    model.add_argument("--mass", type=float, help="scale to this mass [kg]")
+    _body_options(model)
     model.add_argument("--biomod", help="also write the generated .bioMod here")
     model.set_defaults(func=_model)
 
@@ -219,6 +242,7 @@ def parser() -> argparse.ArgumentParser:
 
     walk = sub.add_parser("walk", help="walk on the gait pattern; the main job")
     walk.add_argument("--subject", help="subject TOML (default: the average male)")
+    _body_options(walk)
     walk.add_argument("--pattern", help="gait pattern JSON from `gaitsim fit` (default: shipped)")
     walk.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (10)")
     walk.add_argument("--out", help="results folder (default results/walk)")
