@@ -140,8 +140,8 @@ def test_short_walk_does_not_fall(short_walk):
 def test_newton_converges_through_the_start(compiled):
     """At the start the left forefoot's load falls from 219 to 20 N and rises again within
     3 ms, and its support weight with it: the Newton Jacobian holds the virtual support's
-    dependence on the feet's forces.  Without it Newton failed on 1,156 of the first 10 ms's
-    3,428 steps (with it: 1 of 213)."""
+    dependence on the feet's forces.  Without it Newton failed on 4,324 of the first 10 ms's
+    11,802 steps (with it: 1 of 209)."""
     model = compiled.model
     params = default_walk_parameters()
     pattern = fit_to_subject(default_pattern(), model, params.contact.k)

@@ -150,19 +150,17 @@ class Model:
         """
         q, qdot = x[:N_Q], x[N_Q:]
         b = LAYOUT.split(p)
-        coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
-        target, dtarget = fourier_targets(b["t0"] + t, b["period"], coefficients)
+        target, dtarget = _targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
         forces = _contact_forces(pos, vel, b)
         weights, feet_y = _feet(pos, forces)
-        foot_fz = _foot_fz(forces)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
                                  b["stabilisers"], feet_y)
         drive = driving_torque(q[6:], qdot[6:], target[6:] + offsets, dtarget[6:], b["kappa"],
                                b["nu"])
         law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
-        virtual = self._virtual_torques(q, qdot, wanted, foot_fz, pos, jac)
+        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
         tau = ca.vertcat(support, drive + virtual)
         for i in range(N_POINTS):
             tau += jac[i].T @ forces[:, i]
@@ -171,12 +169,17 @@ class Model:
                 "driving": drive, "support": support, "target": target, "landmarks": landmarks,
                 "weights": weights, "virtual": virtual, "wanted": wanted}
 
-    def _virtual_torques(self, q, qdot, wanted, foot_fz, pos, jac):
+    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac):
         """The legs' joint torques (15) that produce the wanted wrench on the trunk."""
+        share_r, share_l = leg_shares(weights)
+        tau_r, tau_l = self._leg_torques(q, qdot, wanted, pos, jac)
+        return share_r * tau_r + share_l * tau_l
+
+    def _leg_torques(self, q, qdot, wanted, pos, jac):
+        """Each leg's joint torques (15) that would produce the wanted wrench W alone."""
         moment = cartesian_moment(q[3], q[4], wanted[3:])
-        share_r, share_l = leg_shares(foot_fz)
-        tau_r, tau_l = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
-        return (share_r * tau_r + share_l * tau_l)[6:]
+        legs = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
+        return [tau[6:] for tau in legs]
 
     @cached_property
     def symbols(self):
@@ -246,20 +249,19 @@ class Model:
             foot = i // (N_POINTS // 2)
             fz_by_q[foot] += by_position[2, :] @ jac[i]
             fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
-        forces = _contact_forces(pos, vel, b)
-        foot_fz = _foot_fz(forces)
+        foot_fz = _foot_fz(_contact_forces(pos, vel, b))
         maps = self._leg_maps(q, qdot, pos, jac)
-        shares = leg_shares(foot_fz)
+        shares = leg_shares(_weights(foot_fz))
         joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1])
         stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
         damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
         # The hand-over: d(virtual torques)/d(shares) d(shares)/d(foot forces) dFz/dx.
-        coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
-        target, dtarget = fourier_targets(b["t0"] + t, b["period"], coefficients)
+        target, dtarget = _targets(t, b)
         wanted = b["virtual_on"] * supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6],
                                                      b["psi"], b["eta"], 1.0)
         fz = ca.MX.sym("fz", 2)
-        by_force = ca.Function("by_force", [fz], [ca.jacobian(ca.vertcat(*leg_shares(fz)), fz)])
+        by_force = ca.Function("by_force", [fz], [ca.jacobian(
+            ca.vertcat(*leg_shares(_weights(fz))), fz)])
         handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(foot_fz)
         stiffness[6:, :] += handover @ ca.vertcat(*fz_by_q)
         damping[6:, :] += handover @ ca.vertcat(*fz_by_qdot)
@@ -269,10 +271,8 @@ class Model:
         """Each leg's joint torques (15 x 6) per unit of the wanted wrench W on the trunk: the
         virtual torques are linear in W, so this is their Jacobian at W = 0."""
         wanted = ca.MX.sym("W", 6)
-        moment = cartesian_moment(q[3], q[4], wanted[3:])
-        legs = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
-        return [ca.substitute(ca.jacobian(tau[6:], wanted), wanted, ca.DM.zeros(6))
-                for tau in legs]
+        return [ca.substitute(ca.jacobian(tau, wanted), wanted, ca.DM.zeros(6))
+                for tau in self._leg_torques(q, qdot, wanted, pos, jac)]
 
     def output_function(self) -> ca.Function:
         """The quantities results are made of, at one instant, stacked in one column."""
@@ -312,15 +312,26 @@ def _contact_forces(pos, vel, b: dict):
                         for i in range(N_POINTS)])
 
 
+def _targets(t, b: dict):
+    """The pattern's targets and their rates (21 each) at time t0 + t."""
+    coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
+    return fourier_targets(b["t0"] + t, b["period"], coefficients)
+
+
 def _foot_fz(forces):
     """Each foot's vertical contact force [N] (right, left)."""
     return ca.vertcat(*[ca.sum2(forces[2, s]) for s in _FEET])
 
 
+def _weights(foot_fz):
+    """Support weights (right, left) from the feet's vertical forces."""
+    return ca.vertcat(*[support_weight(f) for f in ca.vertsplit(foot_fz)])
+
+
 def _feet(pos, forces):
     """Support weight (right, left) from each foot's vertical force, and each foot's mean
     lateral position [m]."""
-    weights = ca.vertcat(*[support_weight(f) for f in ca.vertsplit(_foot_fz(forces))])
+    weights = _weights(_foot_fz(forces))
     feet_y = ca.vertcat(*[ca.sum2(pos[1, s]) for s in _FEET]) / (N_POINTS // 2)
     return weights, feet_y
 

@@ -2,10 +2,10 @@
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
 candidate walks with the nominal contact law, with a few contact variations, and as a few
-scaled subjects (its gains scaled to each body); candidates of a generation run in parallel, one process per core.  The cost
-adds, in this order of weight: how early the walk fell, the external supporting effort (RMS
-per body weight), and the trunk's deviation from its pattern.  Gains are searched on a log
-scale within the bounds of walking.TUNABLE.
+scaled subjects (its gains scaled to each body); candidates of a generation run in parallel,
+one process per core.  The cost adds, in this order of weight: how early the walk fell, the
+external supporting effort (RMS per body weight), and the trunk's deviation from its pattern.
+Gains are searched on a log scale within the bounds of walking.TUNABLE.
 """
 
 from __future__ import annotations

@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .phases import support_weight
-
 
 def euler_rate_axes(yaw, pitch):
     """Columns a, b, c of E, omega (world) = E d(yaw, pitch, roll)/dt, R = Rz Ry Rx."""
@@ -38,9 +36,7 @@ def cartesian_moment(yaw, pitch, tau_euler):
             + ca.cross(a, b) * tau_euler[2]) / det
 
 
-def leg_shares(foot_fz, floor: float = 1e-3):
-    """Fractions of the wrench each leg produces (right, left), from the feet's vertical
-    contact forces [N]: in proportion to their support weights."""
-    weights = [support_weight(f) for f in ca.vertsplit(foot_fz)]
+def leg_shares(weights, floor: float = 1e-3):
+    """Fractions of the wrench each leg produces: in proportion to the support weights."""
     total = weights[0] + weights[1] + floor
     return weights[0] / total, weights[1] / total
