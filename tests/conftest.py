@@ -1,22 +1,19 @@
-"""Shared fixtures.  Tests that need ../shared/data fail (never skip) when it is missing."""
+"""Shared fixtures: the walking trials shipped with gaitsim, the default compiled model."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+TRIALS = REPO / "src" / "gaitsim" / "data" / "trials"
 
 
 @pytest.fixture(scope="session")
-def shared_data() -> Path:
-    """The folder of real walking trials beside the repository (or $GAITSIM_SHARED_DATA)."""
-    path = Path(os.environ.get("GAITSIM_SHARED_DATA", REPO.parent / "shared" / "data"))
-    if not path.is_dir():
-        pytest.fail(f"shared walking data not found at {path}: set GAITSIM_SHARED_DATA")
-    return path
+def trials() -> Path:
+    """The real walking trials shipped inside the package (data/trials/README.md)."""
+    return TRIALS
 
 
 @pytest.fixture(scope="session")

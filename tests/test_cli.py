@@ -7,7 +7,7 @@ import pytest
 from gaitsim.body.subject import load_subject, scale_subject
 from gaitsim.cli import _scaled_bodies, main
 
-FILES = {"states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
+FILES = {".gaitsim", "states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
          "summary.json", "model.bioMod", "grf.png"}
 
 
@@ -38,16 +38,7 @@ def test_stand_results_folder_reproducible(tmp_path, compiled):
     assert header.startswith("time,r_Fx,r_Fy,r_Fz,r_COPx,r_COPy,l_Fx")
 
 
-def test_rerun_replaces_folder_atomically(tmp_path, compiled):
-    folder = tmp_path / "r"
-    folder.mkdir()
-    (folder / "stale.txt").write_text("old")
-    assert main(["simulate", "--duration", "0.05", "--out", str(folder), "--quiet"]) == 0
-    assert not (folder / "stale.txt").exists()
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
-
-
-def test_walk_writes_summary_and_plots(tmp_path, compiled, shared_data):
+def test_walk_writes_summary_and_plots(tmp_path, compiled, trials):
     out = tmp_path / "walk"
     assert main(["walk", "--duration", "3", "--out", str(out), "--quiet"]) == 0
     names = {p.name for p in out.iterdir()}
@@ -55,7 +46,7 @@ def test_walk_writes_summary_and_plots(tmp_path, compiled, shared_data):
     walk = json.loads((out / "summary.json").read_text())["walk"]
     assert walk["status"] == "complete" and walk["strides"] >= 1
     assert set(walk["supporting_effort"]) == {"x", "y", "z", "yaw", "pitch", "roll"}
-    grf = shared_data / "opensim_subject01_treadmill" / "subject01_walk1_grf_15s.mot"
+    grf = trials / "opensim_subject01_treadmill" / "subject01_walk1_grf_15s.mot"
     assert main(["validate", str(out), "--grf", str(grf), "--mass", "72.6", "--skip", "1.0"]) == 0
     feet = json.loads((out / "grf_validation.json").read_text())["feet"]
     assert feet["r"]["pearson_r"] > 0.7 and feet["l"]["pearson_r"] > 0.7

@@ -24,15 +24,16 @@ MIRROR = np.diag([1.0, -1.0, 1.0])  # y -> -y: the sagittal-plane mirror of our 
 
 
 def symmetric_coefficients(rng: np.random.Generator, n: int) -> np.ndarray:
-    """Random coefficients that obey the symmetry rules (left leg = right shifted by T/2)."""
+    """Random coefficients that obey the symmetry rules (left leg = right shifted by T/2), of a
+    size a person's walk has (0.2 rad or m per term at most in one standard deviation)."""
     c = np.zeros((len(COORDINATES), 2 + 2 * n))
     for name in COORDINATES:
         allowed = terms(name, n)
         row = c[IDX[name]]
-        row[0] = rng.normal() if allowed.mean else 0.0
-        row[1] = rng.normal() if allowed.slope else 0.0
+        row[0] = 0.2 * rng.normal() if allowed.mean else 0.0
+        row[1] = 0.2 * rng.normal() if allowed.slope else 0.0
         for k in allowed.harmonics:
-            row[1 + k], row[1 + n + k] = rng.normal(size=2) / k
+            row[1 + k], row[1 + n + k] = 0.2 * rng.normal(size=2) / k
     for name in RIGHT_LEG:
         c[IDX[left_of(name)]] = half_stride_later(c[IDX[name]])
     return c
@@ -54,7 +55,7 @@ def test_synthetic_fourier_signal_is_recovered_exactly(n):
 def test_fit_is_symmetric_and_periodic_by_construction_for_any_data(n, period, seed):
     rng = np.random.default_rng(seed)
     s = np.sort(rng.uniform(0.0, 3.0 * period, 30 * n + 40))
-    q = rng.normal(size=(len(s), len(COORDINATES)))  # data with no symmetry at all
+    q = 0.1 * rng.normal(size=(len(s), len(COORDINATES)))  # no symmetry at all, a walk's size
     pattern = GaitPattern(period, fit_coefficients(s, q, period, n))
     t = rng.uniform(-5.0, 5.0, 25)
     now, half = pattern.value(t), pattern.value(t + 0.5 * period)

@@ -28,8 +28,8 @@ def parse(*argv: str) -> argparse.Namespace:
 
 
 @pytest.fixture
-def ik_lines(shared_data):
-    return (shared_data / IK).read_text().splitlines()
+def ik_lines(trials):
+    return (trials / IK).read_text().splitlines()
 
 
 def write(tmp_path, name, lines):
@@ -87,15 +87,15 @@ BAD_MOTIONS = {
 
 
 @pytest.mark.parametrize("case", sorted(BAD_MOTIONS))
-def test_bad_motion_files_are_named_by_file_and_line_or_column(tmp_path, shared_data, ik_lines,
+def test_bad_motion_files_are_named_by_file_and_line_or_column(tmp_path, trials, ik_lines,
                                                               case):
     edit, message, where = BAD_MOTIONS[case]
     motion = write(tmp_path, "bad.mot", edit(ik_lines))
     with pytest.raises(InputError) as err:
-        fit_trial(motion, shared_data / GRF)
+        fit_trial(motion, trials / GRF)
     assert err.value.file == str(motion)
     assert message in err.value.reason and err.value.where.startswith(where)
-    _assert_exit_2_and_nothing_written(tmp_path, motion, "--grf", str(shared_data / GRF))
+    _assert_exit_2_and_nothing_written(tmp_path, motion, "--grf", str(trials / GRF))
 
 
 def test_unknown_coordinate_set_is_refused(tmp_path):
@@ -107,21 +107,21 @@ def test_unknown_coordinate_set_is_refused(tmp_path):
     _assert_exit_2_and_nothing_written(tmp_path, motion)
 
 
-def test_a_force_file_without_a_foot_is_refused(tmp_path, shared_data):
-    lines = (shared_data / GRF).read_text().splitlines()
+def test_a_force_file_without_a_foot_is_refused(tmp_path, trials):
+    lines = (trials / GRF).read_text().splitlines()
     grf = write(tmp_path, "grf.mot", [x.replace("left_foot", "other_foot") for x in lines])
     with pytest.raises(InputError) as err:
-        fit_trial(shared_data / IK, grf)
+        fit_trial(trials / IK, grf)
     assert "left-foot force column" in err.value.reason
     assert err.value.file == str(grf) and err.value.where == "line 6"
-    _assert_exit_2_and_nothing_written(tmp_path, shared_data / IK, "--grf", str(grf))
+    _assert_exit_2_and_nothing_written(tmp_path, trials / IK, "--grf", str(grf))
 
 
 @pytest.mark.parametrize("option, value", [("--harmonics", "0"), ("--harmonics", "40"),
                                            ("--belt-speed", "-1"), ("--belt-speed", "nan")])
-def test_bad_options_are_named(tmp_path, shared_data, option, value):
-    _assert_exit_2_and_nothing_written(tmp_path, shared_data / IK, option, value)
-    args = parse(str(shared_data / IK), option, value)
+def test_bad_options_are_named(tmp_path, trials, option, value):
+    _assert_exit_2_and_nothing_written(tmp_path, trials / IK, option, value)
+    args = parse(str(trials / IK), option, value)
     with pytest.raises(InputError) as err:
         fit_trial(args.motion, None, args.harmonics, args.belt_speed)
     assert err.value.where == option
@@ -139,41 +139,41 @@ def _assert_exit_2_and_nothing_written(tmp_path, motion, *options):
     assert list(out.parent.iterdir()) == []
 
 
-def test_csv_with_named_columns_gives_the_same_pattern(tmp_path, shared_data, ik_lines):
+def test_csv_with_named_columns_gives_the_same_pattern(tmp_path, trials, ik_lines):
     rows = [",".join(line.split()) for line in ik_lines[NAMES_LINE - 1:]]
     csv = write(tmp_path, "ik.csv", ["# inDegrees=yes"] + rows)
-    grf = shared_data / GRF
-    a, b = fit_trial(csv, grf).pattern, fit_trial(shared_data / IK, grf).pattern
+    grf = trials / GRF
+    a, b = fit_trial(csv, grf).pattern, fit_trial(trials / IK, grf).pattern
     np.testing.assert_array_equal(a.coefficients, b.coefficients)
 
 
-def test_state_path_names_and_trailing_tabs_are_read(shared_data):
-    rra = read_table(shared_data / "opensim_rajagopal_subject11_overground"
+def test_state_path_names_and_trailing_tabs_are_read(trials):
+    rra = read_table(trials / "opensim_rajagopal_subject11_overground"
                      / "walk_rra_coordinates.sto")
     assert "knee_angle_r" in rra.columns and "pelvis_tilt" in rra.columns
-    grf = read_table(shared_data / GRF)  # rows end in a tab
+    grf = read_table(trials / GRF)  # rows end in a tab
     assert len(grf.columns) == 18
 
 
-def test_a_header_claiming_radians_for_degrees_is_read_as_degrees(shared_data):
+def test_a_header_claiming_radians_for_degrees_is_read_as_degrees(trials):
     """subject01's RRA file says inDegrees=no, yet its angles are degrees (README)."""
-    rra = to_gaitsim(read_table(shared_data / RRA))
-    ik = to_gaitsim(read_table(shared_data / IK))
+    rra = to_gaitsim(read_table(trials / RRA))
+    ik = to_gaitsim(read_table(trials / IK))
     assert any("read as degrees" in note for note in rra.notes)
     hip = 7  # hip_flexion_r
     assert abs(np.ptp(rra.q[:, hip]) - np.ptp(ik.q[:, hip])) < np.radians(3)
 
 
-def test_rounded_600_hz_time_stamps_are_restored_to_their_grid(shared_data):
+def test_rounded_600_hz_time_stamps_are_restored_to_their_grid(trials):
     """The GRF stamps are rounded to 4 decimals (dt shows as 0.0016 or 0.0017 s)."""
-    table = read_table(shared_data / GRF)
+    table = read_table(trials / GRF)
     np.testing.assert_allclose(np.diff(table.time), 1 / 600, rtol=1e-4)
     assert table.time[0] == 0.0
 
 
-def test_a_successful_fit_writes_pattern_table_and_plot(tmp_path, shared_data, capsys):
+def test_a_successful_fit_writes_pattern_table_and_plot(tmp_path, trials, capsys):
     out, reports = tmp_path / "p.json", tmp_path / "report"
-    assert run(parse(str(shared_data / IK), "--grf", str(shared_data / GRF), "--out", str(out),
+    assert run(parse(str(trials / IK), "--grf", str(trials / GRF), "--out", str(out),
                      "--report-dir", str(reports))) == 0
     assert out.is_file() and (reports / RESIDUALS_CSV).is_file()
     assert (reports / RESIDUALS_PNG).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -181,11 +181,11 @@ def test_a_successful_fit_writes_pattern_table_and_plot(tmp_path, shared_data, c
     assert "hip_flexion_r" in printed and "neutral (no data)" in printed
 
 
-def test_bad_output_places_are_refused(tmp_path, shared_data):
-    motion = str(shared_data / IK)
-    assert run(parse(motion, "--out", str(tmp_path / "missing" / "p.json"))) == 2
-    assert run(parse(motion, "--out", str(tmp_path))) == 2
+def test_bad_output_places_are_refused(tmp_path, trials):
+    motion = str(trials / IK)
     (tmp_path / "file").write_text("")
+    assert run(parse(motion, "--out", str(tmp_path / "file" / "p.json"))) == 2
+    assert run(parse(motion, "--out", str(tmp_path))) == 2
     assert run(parse(motion, "--out", str(tmp_path / "p.json"), "--report-dir",
                      str(tmp_path / "file"))) == 2
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]

@@ -33,8 +33,8 @@ DEG = np.pi / 180
 
 
 @pytest.fixture(scope="module")
-def fitted(shared_data):
-    return {name: fit_trial(shared_data / m, shared_data / g) for name, (m, g) in TRIALS.items()}
+def fitted(trials):
+    return {name: fit_trial(trials / m, trials / g) for name, (m, g) in TRIALS.items()}
 
 
 def readme_events(readme: str) -> dict[tuple[str, str], list[float]]:
@@ -60,18 +60,18 @@ def overground_readme_events(readme: str) -> dict[tuple[str, str], list[float]]:
     (TREADMILL, "subject01_walk1_grf_15s.mot", 600.0, readme_events),
     (OVERGROUND, "grf_walk.mot", 2000.0, overground_readme_events),
 ])
-def test_force_plate_events_match_the_readme_within_one_sample(shared_data, folder, grf, rate,
+def test_force_plate_events_match_the_readme_within_one_sample(trials, folder, grf, rate,
                                                                 parse):
-    listed = parse((shared_data / folder / "README.md").read_text(encoding="utf-8"))
-    events = events_from_forces(read_force_plates(shared_data / folder / grf))
+    listed = parse((trials / folder / "README.md").read_text(encoding="utf-8"))
+    events = events_from_forces(read_force_plates(trials / folder / grf))
     for (kind, side), times in listed.items():
         found = getattr(events, kind)[side]
         assert len(found) == len(times), (kind, side)
         assert np.max(np.abs(found - np.array(times))) <= 1.0 / rate + 1e-9, (kind, side)
 
 
-def test_events_inside_the_ik_window_are_the_readme_ones(shared_data, fitted):
-    readme = (shared_data / TREADMILL / "README.md").read_text(encoding="utf-8")
+def test_events_inside_the_ik_window_are_the_readme_ones(trials, fitted):
+    readme = (trials / TREADMILL / "README.md").read_text(encoding="utf-8")
     match = re.search(r"right heel strikes at ([0-9.]+), ([0-9.]+) and ([0-9.]+) s; "
                       r"left at ([0-9.]+), ([0-9.]+) and ([0-9.]+) s", readme)
     listed = [float(x) for x in match.groups()]
@@ -96,14 +96,14 @@ def test_stride_and_speed_of_the_trials(fitted):
     assert treadmill.coefficients[0, 1] == pytest.approx(belt, abs=0.01)
 
 
-def test_belt_speed_estimate(shared_data):
+def test_belt_speed_estimate(trials):
     """Heel, midfoot and toe markers of subject01_walk1.trc move back at 1.12-1.14 m/s in the
     same foot-flat windows; on the overground trial the estimator must find (almost) no belt."""
     for folder, (m, g), expected, tol in (
             (TREADMILL, TRIALS["subject01 treadmill"], 1.12, 0.03),
             (OVERGROUND, TRIALS["subject11 overground"], 0.0, 0.03)):
-        plates = read_force_plates(shared_data / g)
-        kin = to_gaitsim(read_table(shared_data / m), plates.ground_height)
+        plates = read_force_plates(trials / g)
+        kin = to_gaitsim(read_table(trials / m), plates.ground_height)
         estimate = estimate_belt_speed(kin, events_from_forces(plates))
         assert estimate.speed == pytest.approx(expected, abs=tol), folder
         assert np.ptp(estimate.per_stance) < 0.03
@@ -127,12 +127,12 @@ def test_joint_ranges_are_in_the_normal_ranges_of_the_literature(fitted, trial):
 
 @pytest.mark.parametrize("trial, strike_tol, off_tol", [("subject01 treadmill", 0.03, 0.04),
                                                          ("subject11 overground", 0.03, 0.08)])
-def test_kinematic_events_are_close_to_the_force_plate_ones(shared_data, trial, strike_tol,
+def test_kinematic_events_are_close_to_the_force_plate_ones(trials, trial, strike_tol,
                                                             off_tol):
     """Every force-plate event inside the motion has a kinematic one near it (in s)."""
     motion, grf = TRIALS[trial]
-    kin = to_gaitsim(read_table(shared_data / motion))
-    from_forces = events_from_forces(read_force_plates(shared_data / grf))
+    kin = to_gaitsim(read_table(trials / motion))
+    from_forces = events_from_forces(read_force_plates(trials / grf))
     from_angles = events_from_kinematics(kin)
     for kind, tol in (("heel_strikes", strike_tol), ("toe_offs", off_tol)):
         for side in "rl":
@@ -142,9 +142,9 @@ def test_kinematic_events_are_close_to_the_force_plate_ones(shared_data, trial, 
                     assert nearest <= tol, (kind, side, t)
 
 
-def test_overground_trial_fits_without_forces_too(shared_data, fitted):
+def test_overground_trial_fits_without_forces_too(trials, fitted):
     motion, _ = TRIALS["subject11 overground"]
-    without = fit_trial(shared_data / motion).pattern
+    without = fit_trial(trials / motion).pattern
     with_forces = fitted["subject11 overground"].pattern
     assert without.provenance["events"]["source"].startswith("kinematics")
     assert without.period == pytest.approx(with_forces.period, abs=0.01)
@@ -153,20 +153,20 @@ def test_overground_trial_fits_without_forces_too(shared_data, fitted):
     assert np.max(without.value(t * without.period)[:, knee]) > 55 * DEG
 
 
-def test_rajagopal_rra_file_holds_less_than_one_cycle(shared_data):
+def test_rajagopal_rra_file_holds_less_than_one_cycle(trials):
     """0.45-1.8 s holds heel strikes left 0.8365 s and right 1.412 s only (README)."""
     with pytest.raises(InputError) as err:
-        fit_trial(shared_data / OVERGROUND / "walk_rra_coordinates.sto",
-                  shared_data / OVERGROUND / "grf_walk.mot")
+        fit_trial(trials / OVERGROUND / "walk_rra_coordinates.sto",
+                  trials / OVERGROUND / "grf_walk.mot")
     assert "fewer samples than one gait cycle" in err.value.reason
 
 
-def test_the_shipped_default_pattern_regenerates_unchanged(shared_data, tmp_path):
+def test_the_shipped_default_pattern_regenerates_unchanged(trials, tmp_path):
     motion, grf = TRIALS["subject01 treadmill"]
     parser = argparse.ArgumentParser(prog="gaitsim")
     add_parser(parser.add_subparsers())
     out = tmp_path / "default_pattern.json"
-    args = parser.parse_args(["fit", str(shared_data / motion), "--grf", str(shared_data / grf),
+    args = parser.parse_args(["fit", str(trials / motion), "--grf", str(trials / grf),
                               "--out", str(out)])
     assert run(args) == 0
     assert out.read_bytes() == DEFAULT_PATTERN.read_bytes()

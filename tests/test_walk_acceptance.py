@@ -51,10 +51,10 @@ def test_default_walk_20_s(default_walk):
 
 
 @pytest.fixture(scope="module")
-def grf_agreement(default_walk, compiled, shared_data) -> dict:
+def grf_agreement(default_walk, compiled, trials) -> dict:
     """Vertical GRF of the walk's stances from 2.5 s on against subject01's force plates."""
     result = default_walk[0]
-    plates = read_force_plates(shared_data / "opensim_subject01_treadmill"
+    plates = read_force_plates(trials / "opensim_subject01_treadmill"
                                / "subject01_walk1_grf_15s.mot")
     return against_plates(result.t, {f: result.grf[:, i, 2] for i, f in enumerate("rl")},
                           plates, compiled.model.subject.segment_mass * GRAVITY,

@@ -9,20 +9,18 @@ from pathlib import Path
 
 from .errors import InputError
 
-EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED = 2, 1, 130
+EXIT_BAD_INPUT, EXIT_FAILED = 2, 1
 
-
-BODY_BOUNDS = {"height": (0.5, 2.5), "mass": (10.0, 300.0)}  # m, kg: --height, --mass
 
 
 def _subject(args):
     """The subject TOML (default: the average male), scaled to --height and --mass if given."""
-    from .body.subject import load_subject, scale_subject
+    from .body.subject import BOUNDS, load_subject, scale_subject
 
     subject = load_subject(args.subject)
-    asked = {name: getattr(args, name) for name in BODY_BOUNDS}
+    asked = {name: getattr(args, name) for name in BOUNDS}
     for name, value in asked.items():
-        low, high = BODY_BOUNDS[name]
+        low, high = BOUNDS[name]
         if value is not None and not (math.isfinite(value) and low <= value <= high):
             raise InputError(f"must be between {low:g} and {high:g}, got {value!r}",
                              where=f"--{name}")
@@ -35,12 +33,15 @@ def _subject(args):
 def _model(args) -> int:
     from .body.table import table1
 
+    from .atomic import write_text
+    from .body.biomod import biomod_text, written_by_gaitsim
+    from .outputs import check_file
+
     subject = _subject(args)
+    if args.biomod:
+        check_file(args.biomod, "--biomod", written_by_gaitsim, ".bioMod")
     print(table1(subject))
     if args.biomod:
-        from .atomic import write_text
-        from .body.biomod import biomod_text
-
         write_text(args.biomod, biomod_text(subject))
         print(f"wrote {args.biomod}")
     return 0
@@ -52,77 +53,113 @@ def _settings(args):
     return IntegratorSettings(rtol=args.rtol, atol=args.atol, max_step=args.max_step)
 
 
-def _report(name: str, result, out: Path) -> int:
-    simulated = result.t[-1] - result.t[0]
-    print(f"{name}: {result.status}, {simulated:.3f} s simulated in "
-          f"{result.wall_seconds:.2f} s ({simulated / result.wall_seconds:.1f}x real time), "
-          f"{result.solver_stats['nsteps']} steps; results in {out}")
-    if result.complete:
+PLOT_SECONDS = 10.0  # the figures show the run's last 10 s (all of a default walk)
+
+
+def _stream(name: str, run, folder, biomod: str, args, observers=(), extra=None,
+            figures=None) -> int:
+    """Run into the results folder chunk by chunk; summary and figures at the end.  Signals
+    only end the run (interrupts.py), so the folder is always finished and marked."""
+    from . import interrupts
+    from .results.window import Window
+
+    window = Window(PLOT_SECONDS)
+    with interrupts.deferred():
+        folder.start(biomod, run.parameters)
+        for chunk in run.chunks(args.duration, progress=not args.quiet):
+            folder.add(chunk)
+            window.add(chunk)
+            for observer in observers:
+                observer.add(chunk)
+        recent = window.result(run.info())
+        folder.finish(run.info(), extra() if extra else None, figures(recent) if figures else None)
+    simulated = folder.t_span[1] - folder.t_span[0]
+    wall = max(run.wall_seconds, 1e-9)
+    print(f"{name}: {run.status}, {simulated:.3f} s simulated in {wall:.2f} s "
+          f"({simulated / wall:.1f}x real time), {run.solver_stats['nsteps']} steps; "
+          f"results in {folder.path}")
+    if run.status == "complete":
         return 0
-    print(f"gaitsim: {result.message}", file=sys.stderr)
-    return EXIT_INTERRUPTED if result.status == "interrupted" else EXIT_FAILED
+    print(f"gaitsim: {run.message}", file=sys.stderr)
+    return 128 + run.signal if run.status == "interrupted" else EXIT_FAILED
 
 
 def _simulate(args) -> int:
     from .body.biomod import GRAVITY
     from .body.subject import load_subject
     from .dynamics import Model, compile_model
-    from .results.folder import write_results
+    from .results.folder import ResultsFolder
     from .scenarios import stand
-    from .simulate import simulate
+    from .simulate import Run
     from .viz.plots import grf_figure
 
     subject = load_subject(args.subject)
     settings = _settings(args)
-    out = Path(args.out or f"results/{args.scenario}")
+    _duration(args.duration)
+    folder = ResultsFolder(args.out or f"results/{args.scenario}", ("grf.png",), "--out")
     model = Model(subject)
     compiled = compile_model(model)
     x0, params, pattern = stand(subject)
-    result = simulate(compiled, x0, params, pattern, args.duration, settings,
-                      progress=not args.quiet)
-    write_results(result, out, model.biomod,
-                  figures={"grf.png": grf_figure(result, subject.segment_mass * GRAVITY)})
-    return _report(args.scenario, result, out)
+    run = Run(compiled, x0, params, pattern, settings)
+    weight = subject.segment_mass * GRAVITY
+    return _stream(args.scenario, run, folder, model.biomod, args,
+                   figures=lambda recent: {"grf.png": grf_figure(recent, weight)})
+
+
+def _duration(value: float) -> None:
+    if not (value > 0 and math.isfinite(value)):
+        raise InputError(f"must be a positive number of seconds, got {value!r}",
+                         where="--duration")
 
 
 def _walk(args) -> int:
-    from .analysis.gait import format_summary, summary
+    from .analysis.gait import Strides, format_summary
     from .body.biomod import GRAVITY
     from .control.scaling import for_body
     from .dynamics import Model, compile_model
     from .patterns import default_pattern
     from .patterns.pattern import GaitPattern
-    from .results.folder import write_results
-    from .simulate import simulate
+    from .results.folder import ResultsFolder
+    from .simulate import Run
     from .viz.plots import grf_figure, hip_flexion_figure
     from .walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
     subject = _subject(args)
     measured = GaitPattern.from_json(args.pattern) if args.pattern else default_pattern()
     settings = _settings(args)
+    _duration(args.duration)
     params = for_body(_with_support(default_walk_parameters(), args.support), subject)
-    out = Path(args.out or "results/walk")
+    folder = ResultsFolder(args.out or "results/walk", ("grf.png", "hip_flexion.png"), "--out")
     model = Model(subject)
     compiled = compile_model(model)
     pattern = fit_to_subject(measured, model, params.contact.k, balance=not args.no_balance)
     x0 = initial_state(pattern, model, params.contact.k)
-    result = simulate(compiled, x0, params, pattern, args.duration, settings,
-                      progress=not args.quiet, stop=Fall())
-    walk = summary(result, pattern)
+    run = Run(compiled, x0, params, pattern, settings, stop=Fall())
+    strides, walk = Strides(), {}
+
+    def extra():
+        walk.update(strides.summary(pattern, run.status, run.message))
+        return {"walk": walk}
+
     weight = subject.segment_mass * GRAVITY
-    write_results(result, out, model.biomod, extra={"walk": walk},
-                  figures={"grf.png": grf_figure(result, weight),
-                           "hip_flexion.png": hip_flexion_figure(result)})
+    status = _stream("walk", run, folder, model.biomod, args, [strides], extra,
+                     lambda recent: {"grf.png": grf_figure(recent, weight),
+                                     "hip_flexion.png": hip_flexion_figure(recent)})
     print(format_summary(walk))
-    return _report("walk", result, out)
+    return status
 
 
 def _tune(args) -> int:
-    from .tune import TuneSettings, tune, write
+    from .outputs import check_file, json_format
+    from .tune import FORMAT, TuneSettings, tune, write
 
     scaled = {} if args.scaled is None else {"subjects": _scaled_bodies(args.scaled)}
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, **scaled)
+    if args.workers is not None and not 1 <= args.workers <= 1024:
+        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
+                         where="--workers")
+    check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
     found = tune(args.subject, settings, args.workers)
     write(found, args.out)
     print(f"best cost {found['cost']:.3f}: " + ", ".join(
@@ -179,23 +216,19 @@ def _validate(args) -> int:
     from .analysis.validation import against_plates, figure
     from .atomic import write_text
     from .body.biomod import GRAVITY
-    from .body.subject import subject_from_dict
+    from .outputs import check_folder, listed, mark
     from .patterns.forceplates import read_force_plates
     from .viz.plots import save
 
     folder = Path(args.results)
-    grf_csv = folder / "grf.csv"
-    for needed in (grf_csv, folder / "summary.json"):
-        if not needed.is_file():
-            raise InputError(f"no {needed.name}: not a results folder", file=folder)
     if not (args.mass > 0 and np.isfinite(args.mass)):
         raise InputError(f"must be a positive mass in kg, got {args.mass!r}", where="--mass")
-    sim = np.genfromtxt(grf_csv, delimiter=",", names=True)
-    doc = json.loads((folder / "summary.json").read_text())
-    sim_weight = subject_from_dict(doc["parameters"]["subject"]).segment_mass * GRAVITY
-    result = against_plates(sim["time"], {f: sim[f"{f}_Fz"] for f in ("r", "l")},
-                            read_force_plates(args.grf), sim_weight, args.mass * GRAVITY,
-                            args.skip)
+    if listed(folder) is None:
+        raise InputError("not a results folder of gaitsim (no .gaitsim marker)", file=folder)
+    check_folder(folder, "results")
+    time, fz, subject = _walk_forces(folder)
+    result = against_plates(time, fz, read_force_plates(args.grf),
+                            subject.segment_mass * GRAVITY, args.mass * GRAVITY, args.skip)
     for foot, c in result.items():
         if c:
             print(f"{foot}: max difference {c['max_difference_percent_of_max']:.1f} % of the "
@@ -204,6 +237,7 @@ def _validate(args) -> int:
                   f"{c['stances_measured']} measured stances)")
         else:
             print(f"{foot}: no complete stance to compare")
+    mark(folder, ("grf_validation.json", "grf_validation.png"))
     write_text(folder / "grf_validation.json", json.dumps(
         {"grf": str(args.grf), "mass_kg": args.mass, "skip_s": args.skip, "feet": result},
         indent=1, sort_keys=True) + "\n")
@@ -211,8 +245,49 @@ def _validate(args) -> int:
     return 0
 
 
+def _walk_forces(folder: Path):
+    """Time, each foot's vertical GRF and the subject of a results folder; a damaged file is
+    bad input naming it."""
+    import json
+    import warnings
+
+    import numpy as np
+
+    from .body.subject import subject_from_dict
+
+    grf = folder / "grf.csv"
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # numpy warns of an empty or short table
+            table = np.genfromtxt(grf, delimiter=",", names=True, invalid_raise=True)
+    except (OSError, ValueError, UnicodeDecodeError, UserWarning) as err:
+        raise InputError(f"cannot be read as gaitsim's table ({str(err).splitlines()[0]})",
+                         file=grf) from None
+    names = table.dtype.names or ()
+    missing = [n for n in ("time", "r_Fz", "l_Fz") if n not in names]
+    if missing or table.ndim != 1 or table.size < 2:
+        raise InputError(f"not a walk's force table (columns {', '.join(missing) or 'fine'}, "
+                         f"{table.size} rows)", file=grf)
+    if not all(np.all(np.isfinite(table[n])) for n in ("time", "r_Fz", "l_Fz")):
+        raise InputError("holds values that are not numbers", file=grf)
+    summary = folder / "summary.json"
+    try:
+        doc = json.loads(summary.read_text(encoding="utf-8"))
+        subject = subject_from_dict(doc["parameters"]["subject"])
+        subject.segment_mass
+    except FileNotFoundError:
+        raise InputError("missing: not a results folder", file=summary) from None
+    except (OSError, ValueError, UnicodeDecodeError, RecursionError, KeyError, TypeError,
+            AttributeError, ZeroDivisionError) as err:
+        raise InputError(f"does not hold the run's subject ({type(err).__name__}: {err})",
+                         file=summary, where="parameters.subject") from None
+    return table["time"], {f: table[f"{f}_Fz"] for f in ("r", "l")}, subject
+
+
 def _body_options(command) -> None:
-    (low_h, high_h), (low_m, high_m) = BODY_BOUNDS["height"], BODY_BOUNDS["mass"]
+    from .body.subject import BOUNDS
+
+    (low_h, high_h), (low_m, high_m) = BOUNDS["height"], BOUNDS["mass"]
     command.add_argument("--height", type=float, help=f"scale the subject to this height [m] "
                          f"({low_h:g}-{high_h:g}): lengths in proportion")
     command.add_argument("--mass", type=float, help=f"scale the subject to this mass [kg] "
@@ -290,12 +365,18 @@ def _integrator_options(p) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from . import interrupts
+
     args = parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except InputError as err:
-        print(f"gaitsim: error: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    with interrupts.catching():
+        try:
+            return args.func(args)
+        except InputError as err:
+            print(f"gaitsim: error: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except interrupts.Interrupted as stop:
+            print(f"gaitsim: interrupted by {stop}", file=sys.stderr)
+            return stop.exit_status
 
 
 if __name__ == "__main__":

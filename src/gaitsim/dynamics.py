@@ -34,9 +34,10 @@ from .control.phases import support_weight
 from .control.stabilisers import N_GAINS, target_offsets
 from .control.support import supporting_wrench
 from .control.virtual import cartesian_moment, leg_shares
-from .patterns.pattern import fourier_targets
+from .errors import InputError
+from .patterns.pattern import MAX_HARMONICS, fourier_targets
 
-N_HARMONICS_MAX = 12  # Fourier harmonics the compiled function can take (fewer are zero-padded)
+N_HARMONICS_MAX = MAX_HARMONICS  # the compiled function takes this many (fewer are zero-padded)
 N_POINTS = 10
 _FEET = (slice(0, N_POINTS // 2), slice(N_POINTS // 2, N_POINTS))  # contact points: right, left
 OUTPUT_BATCH = 256  # samples per call of the mapped output function
@@ -409,25 +410,59 @@ class CompiledModel:
 
 
 def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
-    """Load the compiled library from the cache, building it first if needed (process-safe)."""
+    """Load the compiled library from the cache, building it first if needed (process-safe).
+
+    A library is loaded only when its SHA-256 digest, written beside it after the build,
+    matches: a truncated or damaged library (a full disk, a killed copy) is rebuilt, never
+    loaded, since loading a damaged shared library can crash the process."""
     cc = find_compiler()
     if cc is None:
         print("gaitsim: no C compiler found ($CC, gcc, cc); using CasADi's interpreter, "
               "about 15x slower", file=log)
         return CompiledModel(model, model.dae_function(), model.output_function(), False, 0.0)
-    folder = cache_dir()
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = _cache_folder()
     lib = folder / f"gaitsim_{model.cache_key()}.so"
     start = time.perf_counter()
     built = 0.0
     with open(folder / f"{lib.stem}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # one builder at a time; the others then load its result
-        if not lib.exists():
-            print(f"gaitsim: compiling the model (once per subject, ~10 s) into {lib}", file=log)
+        if not _intact(lib):
+            print(f"gaitsim: compiling the model (once per subject) into {lib}", file=log)
             _build(model, cc, lib)
             built = time.perf_counter() - start
     return CompiledModel(model, ca.external("dae", str(lib)), ca.external("outputs", str(lib)),
                          True, built, lib)
+
+
+def _cache_folder() -> Path:
+    """The cache folder, made if needed; a path that cannot be one is bad input."""
+    folder = cache_dir()
+    where = "$GAITSIM_CACHE" if "GAITSIM_CACHE" in os.environ else "cache folder"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError(f"cannot be made a folder for compiled models ({err.strerror})",
+                         file=folder, where=where) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError("cannot be written", file=folder, where=where)
+    return folder
+
+
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _intact(lib: Path) -> bool:
+    """Whether lib exists and matches the digest recorded when it was built."""
+    record = lib.with_suffix(".sha256")
+    try:
+        return lib.is_file() and record.read_text().strip() == _digest(lib)
+    except (OSError, UnicodeDecodeError):
+        return False
 
 
 def _build(model: Model, cc: str, lib: Path) -> None:
@@ -453,7 +488,17 @@ def _build(model: Model, cc: str, lib: Path) -> None:
         cmd = [cc, "-shared", "-o", str(out), *objects, "-lm"]
         done = subprocess.run(cmd, capture_output=True, text=True)
         _check_compiler(cmd, done.returncode, done.stderr)
-        os.replace(out, lib)
+        install(out, lib)
+
+
+def install(built: Path, lib: Path) -> None:
+    """Move a built library into the cache, its digest beside it (written last: a library
+    without a matching digest is never loaded)."""
+    record = built.with_suffix(".sha256")
+    record.write_text(_digest(built) + "\n")
+    lib.unlink(missing_ok=True)  # a process that still maps the old file keeps its copy
+    os.replace(built, lib)
+    os.replace(record, lib.with_suffix(".sha256"))
 
 
 def _check_compiler(cmd: list[str], status: int, stderr: str) -> None:

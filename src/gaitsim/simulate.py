@@ -1,7 +1,8 @@
 """Integration of the equations of motion with SUNDIALS CVODES (variable-order BDF).
 
-The run is split into chunks: progress is shown between them, and when the solver fails or the
-user interrupts, everything up to the last finished chunk is kept and marked incomplete.
+The run is split into chunks: progress is shown between them, a caller may write each to disk
+as it comes, and when the solver fails or the user interrupts, everything up to the last
+finished chunk is kept and marked incomplete.
 """
 
 from __future__ import annotations
@@ -9,17 +10,19 @@ from __future__ import annotations
 import io
 import os
 import re
+import signal
 import sys
 import tempfile
 import time
 from contextlib import contextmanager, redirect_stderr
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from typing import Callable, Iterator, Protocol
 
 import casadi as ca
 import numpy as np
 from tqdm import tqdm
 
+from . import interrupts
 from .body.skeleton import N_Q
 from .contact import ContactParameters
 from .control.driving import DrivingTorques
@@ -180,60 +183,97 @@ def _integrate(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: 
     return x, stats, _failure(error, said[0], t0, t0 + dt * len(x))
 
 
+class Run:
+    """One integration from state x0 at time t_start, delivered chunk after chunk.
+
+    ``stop(t, x, outputs)`` sees each finished chunk and may end the run (a fall, say) by
+    returning (index of the last sample to keep, status, message).  After :meth:`chunks` is
+    exhausted, ``status`` is complete, failed, fell or interrupted, with ``message`` saying
+    why, ``signal`` the signal number of an interruption, and the solver's counters in
+    ``solver_stats``.  SIGINT (and SIGTERM under :func:`gaitsim.interrupts.catching`) ends the
+    run after the chunk being integrated.
+    """
+
+    def __init__(self, compiled: CompiledModel, x0: np.ndarray, params: ModelParameters,
+                 pattern: Pattern, settings: IntegratorSettings = IntegratorSettings(), *,
+                 t_start: float = 0.0, stop: Stop | None = None):
+        self.compiled, self.params, self.pattern, self.settings = (compiled, params, pattern,
+                                                                   settings)
+        self.x0, self.t_start, self.stop = np.asarray(x0, dtype=float), float(t_start), stop
+        self.p = pack_parameters(params, pattern, 0.0)
+        self.parameters = Result.parameters_of(compiled, params, pattern, settings)
+        self.status, self.message, self.signal = "running", "", None
+        self.solver_stats = dict.fromkeys(STAT_KEYS, 0)
+        self.wall_seconds = 0.0
+
+    def chunks(self, duration: float, progress: bool = True) -> Iterator[Result]:
+        """The samples of each chunk as a Result (the first one starts with x0 at t_start)."""
+        if not (duration > 0 and np.isfinite(duration)):
+            raise InputError(f"must be a positive number of seconds, got {duration!r}",
+                             where="duration")
+        dt = 1.0 / self.settings.sample_rate
+        first = np.array([self.t_start])
+        yield self._chunk(first, self.x0[None, :], self.compiled.evaluate_outputs(
+            first, self.x0[None, :], self.p))
+        self.status = "complete"
+        start = time.perf_counter()
+        bar = tqdm(total=round(duration, 6), unit="s", disable=not progress, file=sys.stderr,
+                   bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}]")
+        try:
+            with interrupts.deferred() as requested:
+                yield from self._integrate(int(round(duration / dt)), dt, bar, requested)
+        finally:
+            bar.close()
+            self.wall_seconds += time.perf_counter() - start
+
+    def _integrate(self, n_samples: int, dt: float, bar, requested) -> Iterator[Result]:
+        per_chunk = max(1, int(round(self.settings.chunk / dt)))
+        p_chunk, t0_slot = self.p.copy(), LAYOUT.slices()["t0"]
+        t0, x_end, done = self.t_start, self.x0, 0
+        while done < n_samples and self.status == "complete":
+            if requested():
+                self._interrupted(requested(), t0)
+                return
+            take = min(per_chunk, n_samples - done)
+            p_chunk[t0_slot] = t0
+            x, counted, failure = _integrate(self.compiled, x_end, p_chunk, take, dt,
+                                             self.settings)
+            self.solver_stats = {k: self.solver_stats[k] + counted[k] for k in STAT_KEYS}
+            if failure:
+                self.status, self.message, take = "failed", failure, len(x)
+                if not take:
+                    return
+            t = t0 + dt * np.arange(1, take + 1)
+            out = self.compiled.evaluate_outputs(t, x, self.p)
+            ended = self.stop(t, x, out) if self.stop else None
+            if ended:  # a fall in a failed chunk's samples is the better explanation
+                keep, self.status, self.message = ended
+                t, x, out = t[:keep + 1], x[:keep + 1], {k: v[:keep + 1] for k, v in out.items()}
+            t0, x_end, done = float(t[-1]), x[-1], done + take
+            bar.update(take * dt)
+            yield self._chunk(t, x, out)
+        if self.status == "complete" and requested():
+            self._interrupted(requested(), t0)
+
+    def _interrupted(self, signum: int, t: float) -> None:
+        self.status, self.signal = "interrupted", signum
+        self.message = (f"interrupted by {signal.Signals(signum).name} at t = {t:.6f} s; "
+                        "results kept up to then")
+
+    def _chunk(self, t, x, out) -> Result:
+        return Result.from_outputs(t, x, out, self.parameters)
+
+    def info(self) -> dict:
+        """How the run went, for Result and the results folder."""
+        return {"status": self.status, "message": self.message,
+                "solver_stats": dict(self.solver_stats), "wall_seconds": self.wall_seconds}
+
+
 def simulate(compiled: CompiledModel, x0: np.ndarray, params: ModelParameters, pattern: Pattern,
              duration: float, settings: IntegratorSettings = IntegratorSettings(), *,
              t_start: float = 0.0, progress: bool = True, stop: Stop | None = None) -> Result:
-    """Integrate from state x0 at time t_start for ``duration`` seconds.
-
-    ``stop(t, x, outputs)`` sees each finished chunk and may end the run (a fall, say) by
-    returning (index of the last sample to keep, status, message).
-    """
-    if not (duration > 0 and np.isfinite(duration)):
-        raise InputError(f"must be a positive number of seconds, got {duration!r}",
-                         where="duration")
-    x0 = np.asarray(x0, dtype=float)
-    dt = 1.0 / settings.sample_rate
-    per_chunk = max(1, int(round(settings.chunk / dt)))
-    n_samples = int(round(duration / dt))
-    p_out = pack_parameters(params, pattern, 0.0)
-    p_chunk, t0_slot = p_out.copy(), LAYOUT.slices()["t0"]
-    times, states = [np.array([t_start])], [x0[None, :]]
-    outputs = [compiled.evaluate_outputs(times[0], states[0], p_out)]
-    status, message, stats = "complete", "", dict.fromkeys(STAT_KEYS, 0)
-    start = time.perf_counter()
-    bar = tqdm(total=round(duration, 6), unit="s", disable=not progress, file=sys.stderr,
-               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}]")
-    done = 0
-    try:
-        while done < n_samples and status == "complete":
-            t0 = float(times[-1][-1])
-            take = min(per_chunk, n_samples - done)
-            p_chunk[t0_slot] = t0
-            x, counted, failure = _integrate(compiled, states[-1][-1], p_chunk, take, dt,
-                                             settings)
-            stats = {key: stats[key] + counted[key] for key in STAT_KEYS}
-            if failure:
-                status, message, take = "failed", failure, len(x)
-                if not take:
-                    break
-            t = t0 + dt * np.arange(1, take + 1)
-            out = compiled.evaluate_outputs(t, x, p_out)
-            ended = stop(t, x, out) if stop else None
-            if ended:  # a fall in a failed chunk's samples is the better explanation
-                keep, status, message = ended
-                t, x, out = t[:keep + 1], x[:keep + 1], {k: v[:keep + 1] for k, v in out.items()}
-            times.append(t)
-            states.append(x)
-            outputs.append(out)
-            done += take
-            bar.update(take * dt)
-    except KeyboardInterrupt:
-        status = "interrupted"
-        message = f"interrupted by the user at t = {times[-1][-1]:.6f} s"
-    finally:
-        bar.close()
-    wall = time.perf_counter() - start
-    joined = {k: np.concatenate([o[k] for o in outputs]) for k in outputs[0]}
-    return Result.from_outputs(compiled, np.concatenate(times), np.vstack(states), joined,
-                               params, pattern, settings, status=status, message=message,
-                               solver_stats=stats, wall_seconds=wall)
+    """Integrate from state x0 at time t_start for ``duration`` seconds, all in memory (a
+    :class:`Run` whose chunks are joined; see there for ``stop`` and interruptions)."""
+    run = Run(compiled, x0, params, pattern, settings, t_start=t_start, stop=stop)
+    parts = list(run.chunks(duration, progress))
+    return Result.joined(parts, **run.info())

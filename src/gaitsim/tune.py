@@ -22,6 +22,7 @@ import numpy as np
 from .parameters import check, param
 from .simulate import IntegratorSettings
 
+FORMAT = "gaitsim-tuned-gains/1"
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
 DEVIATION_WEIGHT = 10.0  # per m of RMS trunk position error (and per rad of yaw error)
@@ -166,7 +167,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
             print(f"generation {es.countiter}: best {min(costs):.3f}, median "
                   f"{np.median(costs):.3f} ({time.perf_counter() - start:.0f} s)", file=log)
     best = es.result.xbest
-    return {"gains": _gains(best), "cost": float(es.result.fbest), "history": history,
+    return {"format": FORMAT, "gains": _gains(best), "cost": float(es.result.fbest), "history": history,
             "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": workers, "weights": {"fall": FALL_WEIGHT,

@@ -1,4 +1,8 @@
-"""What a walk did: strides, speed, drift, regularity and the supporting effort it needed."""
+"""What a walk did: strides, speed, drift, regularity and the supporting effort it needed.
+
+Computed as the samples come (:class:`Strides` takes one chunk at a time and keeps a few
+numbers per stride), so that a walk of any length is summarised in bounded memory.
+"""
 
 from __future__ import annotations
 
@@ -19,50 +23,94 @@ def heel_strikes(result: Result, foot: int) -> np.ndarray:
     return result.t[up]
 
 
-def _per_stride(values: np.ndarray, t: np.ndarray, strikes: np.ndarray) -> list[float]:
-    return [float(np.sqrt(np.mean(values[(t >= a) & (t < b)] ** 2)))
-            for a, b in zip(strikes[:-1], strikes[1:])]
+class _Sums:
+    """Sums over the samples of one stride: time, root coordinates, squared support wrench."""
+
+    def __init__(self):
+        self.n, self.t, self.q, self.support_sq = 0, 0.0, np.zeros(6), np.zeros(6)
+
+    def add(self, t, q, support) -> None:
+        self.n += len(t)
+        self.t += float(t.sum())
+        self.q += q.sum(axis=0)
+        self.support_sq += (support ** 2).sum(axis=0)
 
 
-def _stride_means(result: Result, strikes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Mid-times and mean root coordinates of the first and the last complete stride, so that
-    drift and speed are not read off the trunk's sway within a stride; the run's ends when it
-    has fewer than two strides."""
-    t, q = result.t, result.q[:, :6]
-    if len(strikes) < 3:
-        return np.array([t[0], t[-1]]), q[[0, -1]]
-    spans = [(strikes[0], strikes[1]), (strikes[-2], strikes[-1])]
-    masks = [(t >= a) & (t < b) for a, b in spans]
-    return np.array([t[m].mean() for m in masks]), np.array([q[m].mean(axis=0) for m in masks])
+class Strides:
+    """The right foot's strides of a walk, fed chunk by chunk (:meth:`add`)."""
+
+    def __init__(self):
+        self.strikes: list[float] = []
+        self.per_stride_rms: list[np.ndarray] = []
+        self.means: list[tuple[float, np.ndarray]] = []  # first and last complete stride
+        self.current: _Sums | None = None
+        self.ends: list[tuple[float, np.ndarray]] = []   # first and last sample
+        self.effort_sq, self.effort_peak, self.n = np.zeros(6), np.zeros(6), 0
+        self.weight: float | None = None  # the right foot's support weight at the last sample
+
+    def add(self, chunk: Result) -> None:
+        t, q, s = chunk.t, chunk.q[:, :6], chunk.supporting_wrench
+        w = chunk.support_weights[:, 0]
+        if not len(t):
+            return
+        before = np.concatenate([[ON if self.weight is None else self.weight], w[:-1]])
+        up = np.flatnonzero((before < ON) & (w >= ON))
+        if self.weight is None:
+            up = up[up > 0]
+        edges = [0, *up.tolist(), len(t)]
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+            if k > 0:
+                self._strike(float(t[a]))
+            if self.current is not None and b > a:
+                self.current.add(t[a:b], q[a:b], s[a:b])
+        self.effort_sq += (s ** 2).sum(axis=0)
+        self.effort_peak = np.maximum(self.effort_peak, np.abs(s).max(axis=0))
+        self.n += len(t)
+        self.ends = [self.ends[0] if self.ends else (float(t[0]), q[0]), (float(t[-1]), q[-1])]
+        self.weight = float(w[-1])
+
+    def _strike(self, time: float) -> None:
+        done = self.current
+        if done is not None and done.n:
+            self.per_stride_rms.append(np.sqrt(done.support_sq / done.n))
+            mean = (done.t / done.n, done.q / done.n)
+            self.means = [self.means[0] if self.means else mean, mean]
+        self.strikes.append(time)
+        self.current = _Sums()
+
+    def summary(self, pattern, status: str = "complete", message: str = "") -> dict:
+        """The walk's figures: every length in m, angle in degrees, force in N, torque in N m.
+        Drift and speed compare the mean of the first and the last complete stride (not the
+        trunk's sway within one); with fewer than two strides, the first and last sample."""
+        strides = np.diff(self.strikes)
+        later = strides[2:]
+        duration = self.ends[-1][0] - self.ends[0][0]
+        (t_a, first), (t_b, last) = self.means if len(self.strikes) >= 3 else self.ends
+        change = last - first
+        effort = {c: {"rms": float(np.sqrt(self.effort_sq[i] / self.n)),
+                      "peak": float(self.effort_peak[i]),
+                      "per_stride_rms": [float(r[i]) for r in self.per_stride_rms]}
+                  for i, c in enumerate(COMPONENTS)}
+        return {
+            "status": status, "fell": status == "fell", "message": message,
+            "duration_s": float(duration), "strides": int(len(strides)),
+            "stride_times_s": strides.tolist(),
+            "stride_time_cv_after_two": float(np.std(later) / np.mean(later)) if len(later) > 1
+            else None,
+            "mean_speed_m_per_s": float(change[X] / (t_b - t_a)) if t_b > t_a else 0.0,
+            "pattern_speed_m_per_s": float(pattern.coefficients[X, 1]),
+            "heading_drift_deg": float(np.degrees(change[YAW])),
+            "lateral_drift_m": float(change[Y]),
+            "supporting_effort": effort,
+            "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
+        }
 
 
 def summary(result: Result, pattern) -> dict:
-    """The walk's figures: every length in m, angle in degrees, force in N, torque in N m."""
-    t = result.t
-    strikes = heel_strikes(result, 0)
-    strides = np.diff(strikes)
-    later = strides[2:]
-    duration = t[-1] - t[0]
-    (t_a, t_b), (first, last) = _stride_means(result, strikes)
-    change = last - first
-    effort = {}
-    for i, c in enumerate(COMPONENTS):
-        s = result.supporting_wrench[:, i]
-        effort[c] = {"rms": float(np.sqrt(np.mean(s**2))), "peak": float(np.max(np.abs(s))),
-                     "per_stride_rms": _per_stride(s, t, strikes)}
-    return {
-        "status": result.status, "fell": result.status == "fell", "message": result.message,
-        "duration_s": float(duration), "strides": int(len(strides)),
-        "stride_times_s": strides.tolist(),
-        "stride_time_cv_after_two": float(np.std(later) / np.mean(later)) if len(later) > 1
-        else None,
-        "mean_speed_m_per_s": float(change[X] / (t_b - t_a)) if t_b > t_a else 0.0,
-        "pattern_speed_m_per_s": float(pattern.coefficients[X, 1]),
-        "heading_drift_deg": float(np.degrees(change[YAW])),
-        "lateral_drift_m": float(change[Y]),
-        "supporting_effort": effort,
-        "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
-    }
+    """:meth:`Strides.summary` of a whole result held in memory."""
+    strides = Strides()
+    strides.add(result)
+    return strides.summary(pattern, result.status, result.message)
 
 
 def format_summary(s: dict) -> str:

@@ -103,10 +103,22 @@ def _landmarks(subject: Subject) -> list[str]:
     return lines
 
 
+SIGNATURE = "// written by gaitsim (generated from the subject; edits are overwritten)"
+
+
+def written_by_gaitsim(path) -> bool:
+    """Whether a .bioMod file carries the signature biomod_text puts on its second line."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return [f.readline().rstrip("\n") for _ in range(2)] == ["version 4", SIGNATURE]
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
 def biomod_text(subject: Subject) -> str:
     """The complete ``.bioMod`` of the subject."""
     seg = subject.segments
-    lines = ["version 4", "", f"gravity 0 0 {_num(-GRAVITY)}", ""]
+    lines = ["version 4", SIGNATURE, "", f"gravity 0 0 {_num(-GRAVITY)}", ""]
     lines += _segment("lower_trunk", None, np.eye(3), (0.0, 0.0, 0.0),
                       ["    translations xyz", "    rotations zyx"],
                       _vertical_mass(subject, "lower_trunk", downward=False))

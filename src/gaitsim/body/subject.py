@@ -14,6 +14,12 @@ from .frustum import FrustumMass, frustum_mass
 SEGMENTS = ("upper_trunk", "lower_trunk", "thigh", "shank", "foot")
 CONTACT_POINTS = ("heel_medial", "heel_lateral", "first_metatarsal", "fifth_metatarsal", "toe")
 MASS_TOLERANCE = 0.02  # relative: stated mass against the segments' total
+BOUNDS = {"height": (0.5, 2.5), "mass": (10.0, 300.0)}  # m, kg: a person's height and mass
+# Hip joint height (ankle height + shank + thigh) as a fraction of standing height: 0.530 in
+# Winter's segment proportions (Biomechanics and Motor Control of Human Movement, fig. 4.1);
+# people differ by a few per cent.  Outside this range the height and the segments cannot
+# describe one person (a height in cm, a segment in mm).
+LEG_FRACTION = (0.45, 0.62)
 
 
 @dataclass(frozen=True)
@@ -64,10 +70,15 @@ def load_subject(path: str | Path | None = None) -> Subject:
     """Read and validate a subject file; every problem names the file and the field."""
     path = Path(path) if path is not None else default_subject_path()
     try:
-        raw = tomllib.loads(path.read_text())
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError("no such file", file=path) from None
-    except tomllib.TOMLDecodeError as err:
+    except OSError as err:
+        raise InputError(f"cannot be read ({err.strerror})", file=path) from None
+    except UnicodeDecodeError as err:
+        raise InputError(f"not a UTF-8 text file (byte {err.start}): a subject is TOML text",
+                         file=path) from None
+    except (tomllib.TOMLDecodeError, RecursionError) as err:
         raise InputError(f"not valid TOML ({err})", file=path) from None
     return _parse(raw, path)
 
@@ -128,11 +139,29 @@ def _parse(raw: dict, path: Path) -> Subject:
         contact_points={n: _point(points[n], path, f"contact_points.{n}")
                         for n in CONTACT_POINTS},
     )
+    check_body(subject.height, subject.mass, path)
+    leg = subject.ankle_height + subject.segments["shank"].length + subject.segments["thigh"].length
+    low, high = LEG_FRACTION
+    if not low <= leg / subject.height <= high:
+        raise InputError(f"{subject.height} m disagrees with the legs' {leg:.3f} m (ankle height, "
+                         f"shank and thigh): hip height is {low:.2f}-{high:.2f} of standing "
+                         "height in people; are both in metres?", file=path, where="height")
     total = subject.segment_mass
     if abs(total - subject.mass) > MASS_TOLERANCE * subject.mass:
         raise InputError(f"{subject.mass} kg disagrees with the segments' total {total:.2f} kg "
                          f"by more than {MASS_TOLERANCE:.0%}", file=path, where="mass")
     return subject
+
+
+def check_body(height, mass, path: Path | None = None) -> None:
+    """A person's height [m] and mass [kg] within BOUNDS."""
+    for name, value in (("height", height), ("mass", mass)):
+        low, high = BOUNDS[name]
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not (number and math.isfinite(value) and low <= value <= high):
+            unit = "m" if name == "height" else "kg"
+            raise InputError(f"must be between {low:g} and {high:g} {unit}, got {value!r}",
+                             file=path, where=name)
 
 
 def subject_from_dict(d: dict) -> Subject:
@@ -148,9 +177,7 @@ def scale_subject(subject: Subject, height: float, mass: float) -> Subject:
     a = height / subject.height the diameters grow by sqrt(mass / (a * segment_mass)).
     Densities are kept.
     """
-    for name, value in (("height", height), ("mass", mass)):
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(f"must be positive and finite, got {value!r}", where=name)
+    check_body(height, mass)
     a = height / subject.height
     f = math.sqrt(mass / (a * subject.segment_mass))
     segments = {n: Segment(s.length * a, s.proximal_diameter * f, s.distal_diameter * f,

@@ -12,7 +12,9 @@ import sys
 from pathlib import Path
 
 from gaitsim.errors import InputError
+from gaitsim.outputs import check_file, check_folder, claim_folder, json_format
 from gaitsim.patterns.fit import DEFAULT_HARMONICS
+from gaitsim.patterns.pattern import FORMAT
 
 RESIDUALS_CSV = "pattern_residuals.csv"
 RESIDUALS_PNG = "pattern_residuals.png"
@@ -55,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     trial.pattern.to_json(out)
     if fig is not None:
-        folder.mkdir(parents=True, exist_ok=True)
+        claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG), "--report-dir")
         report.write_csv(rows, folder / RESIDUALS_CSV)
         fig.savefig(folder / RESIDUALS_PNG, dpi=100)
     belt = trial.pattern.provenance["belt_speed"]
@@ -68,12 +70,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _outputs(args: argparse.Namespace) -> tuple[Path, Path | None]:
-    """The pattern file (in an existing folder) and the report folder (None: no report)."""
-    out = Path(args.out)
-    if out.is_dir() or not out.parent.is_dir():
-        raise InputError("cannot write the pattern there (a folder, or its folder is missing)",
-                         file=out, where="--out")
-    folder = Path(args.report_dir) if args.report_dir else None
-    if folder is not None and folder.exists() and not folder.is_dir():
-        raise InputError("not a folder", file=folder, where="--report-dir")
+    """The pattern file and the report folder (None: no report), both checked before the fit:
+    writable, and nothing there that gaitsim did not write (outputs.py)."""
+    out = check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "gait pattern")
+    folder = check_folder(args.report_dir, "--report-dir") if args.report_dir else None
     return out, folder

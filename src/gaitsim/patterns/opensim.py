@@ -93,10 +93,17 @@ def _joint_angles(table: Table, cset: CoordinateSet) -> dict[str, np.ndarray]:
 
 
 def _angle_scale(table: Table, angles: list[np.ndarray]) -> tuple[float, str]:
-    """rad per file unit, trusting inDegrees=yes, and the data when the flag is absent or says
-    radians while angles exceed a full turn (a known OpenSim 3.x RRA header defect)."""
+    """rad per file unit: inDegrees=yes unless every angle stays within a full turn's value in
+    radians (walking in degrees exceeds it: the knee alone flexes some 60 deg), which says the
+    file holds radians under a wrong flag, and is refused; when the flag is absent or says
+    radians while angles exceed a full turn (a known OpenSim 3.x RRA header defect), degrees,
+    with a note."""
     largest = max(float(np.max(np.abs(a))) for a in angles)
     if table.in_degrees:
+        if largest <= FULL_TURN:
+            raise InputError(f"inDegrees=yes, but no joint angle exceeds {largest:.3g}: walking "
+                             "in degrees does (the knee alone flexes some 60 deg); these look "
+                             "like radians, so fix the flag", file=table.path, where="inDegrees")
         return np.pi / 180.0, "angles in degrees (inDegrees=yes)"
     said = "inDegrees=no" if table.in_degrees is False else "no inDegrees flag"
     if largest > FULL_TURN:

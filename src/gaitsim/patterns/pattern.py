@@ -24,6 +24,14 @@ from gaitsim.atomic import write_text
 from gaitsim.errors import InputError
 
 FORMAT = "gaitsim-gait-pattern/1"
+MAX_HARMONICS = 12  # the most a pattern may have: what the compiled right-hand side takes
+PERIOD_BOUNDS = (0.2, 10.0)  # s: a stride of any walking person lies well inside
+UNITS = {"time": "s", "angles": "rad", "positions": "m"}
+# What a person's motion can be, checked over a stride: joint angles within a half turn either
+# way, the trunk's pitch and roll within a quarter turn, its height and sideways sway within
+# 3 m and 1 m, its speed within 10 m/s.  Beyond, a file is in other units or corrupt.
+JOINT_LIMIT, TILT_LIMIT = math.pi, math.pi / 2  # rad
+HEIGHT_LIMIT, SWAY_LIMIT, SPEED_LIMIT = 3.0, 1.0, 10.0  # m, m, m/s
 DECIMALS = 10  # rad or m: the JSON file rounds to this, far below any measurement's accuracy
 NUMBER_LIST = re.compile(r"\[\s+((?:-?[0-9][0-9.e+-]*,\s+)*-?[0-9][0-9.e+-]*)\s+\]")
 
@@ -144,17 +152,35 @@ class GaitPattern:
             doc = json.loads(path.read_text(encoding="utf-8"))
         except OSError as exc:
             raise InputError(f"cannot read the pattern ({exc.strerror})", file=path) from None
+        except UnicodeDecodeError as exc:
+            raise InputError(f"not UTF-8 text (byte {exc.start}): a pattern is JSON",
+                             file=path) from None
         except json.JSONDecodeError as exc:
             raise InputError(f"not JSON: {exc.msg}", file=path,
                              where=f"line {exc.lineno}, column {exc.colno}") from None
+        except RecursionError:
+            raise InputError("not a gait pattern: nested too deeply", file=path) from None
         if not isinstance(doc, dict) or doc.get("format") != FORMAT:
             raise InputError(f"not a gait pattern: 'format' must be {FORMAT!r}", file=path,
                              where="key 'format'")
         rows = _rows(doc, path)
         try:
-            return cls(doc.get("period_s"), rows, doc.get("provenance"), doc.get("residuals"))
+            pattern = cls(doc.get("period_s"), rows, doc.get("provenance"), doc.get("residuals"))
         except InputError as exc:
             raise InputError(exc.reason, file=path, where=exc.where) from None
+        _agree(doc, pattern, path)
+        return pattern
+
+
+def _agree(doc: dict, pattern: "GaitPattern", path: Path) -> None:
+    """The file's own fields agree with its rows: harmonics, units."""
+    if "harmonics" in doc and (type(doc["harmonics"]) is not int
+                               or doc["harmonics"] != pattern.harmonics):
+        raise InputError(f"says {doc['harmonics']!r} harmonics, but its rows hold "
+                         f"{pattern.harmonics}", file=path, where="key 'harmonics'")
+    if "units" in doc and doc["units"] != UNITS:
+        raise InputError(f"units must be {UNITS}, not {doc['units']!r}", file=path,
+                         where="key 'units'")
 
 
 def _rows(doc: dict, path: Path) -> np.ndarray:
@@ -179,20 +205,47 @@ def _rows(doc: dict, path: Path) -> np.ndarray:
 
 
 def _check(period, coefficients: np.ndarray, provenance, residuals) -> None:
-    """Period positive, coefficients 21 x (2 + 2N) with N >= 1 and finite, two mappings."""
-    if not isinstance(period, numbers.Real) or not math.isfinite(period) or period <= 0:
-        raise InputError(f"period must be a positive number of seconds, not {period!r}",
+    """Period a stride's, coefficients 21 x (2 + 2N) with 1 <= N <= MAX_HARMONICS, finite and
+    a person's motion (:func:`_plausible`), two mappings."""
+    low, high = PERIOD_BOUNDS
+    number = isinstance(period, numbers.Real) and not isinstance(period, bool)
+    if not number or not math.isfinite(period) or not low <= period <= high:
+        raise InputError(f"period must be a stride time of {low:g}-{high:g} s, not {period!r}",
                          where="key 'period_s'")
     shape = coefficients.shape
     if (coefficients.ndim != 2 or shape[0] != len(COORDINATES) or shape[1] < 4
-            or shape[1] % 2):
-        raise InputError(f"coefficients must be 21 x (2 + 2N) with N >= 1, not {shape}",
-                         where="key 'coefficients'")
+            or shape[1] % 2 or _harmonics(shape[1]) > MAX_HARMONICS):
+        raise InputError(f"coefficients must be 21 x (2 + 2N) with 1 <= N <= {MAX_HARMONICS}, "
+                         f"not {shape}", where="key 'coefficients'")
     if not np.all(np.isfinite(coefficients)):
         raise InputError("coefficients must be finite", where="key 'coefficients'")
+    _plausible(float(period), coefficients)
     for key, value in (("provenance", provenance), ("residuals", residuals)):
         if not isinstance(value, dict):
             raise InputError(f"{key} must be a mapping", where=f"key {key!r}")
+
+
+def _plausible(period: float, coefficients: np.ndarray) -> None:
+    """Refuse a motion no person makes over one stride (the limits at the top)."""
+    q = fourier_targets(np.linspace(0.0, period, 64, endpoint=False), period, coefficients)[0]
+    first = q - q[:1]
+    speed = coefficients[COORDINATES.index("lower_trunk_tx"), 1]
+    checks = [(np.abs(q[:, 6:]), JOINT_LIMIT, "rad", 6), (np.abs(q[:, 4:6]), TILT_LIMIT, "rad", 4),
+              (np.abs(first[:, 3:4]), TILT_LIMIT, "rad (over a stride)", 3),
+              (np.abs(q[:, 2:3]), HEIGHT_LIMIT, "m", 2),
+              (np.abs(first[:, 1:2]), SWAY_LIMIT, "m (over a stride)", 1),
+              (np.abs(first[:, :1] - speed * np.linspace(0.0, period, 64, endpoint=False)[:, None]),
+               SWAY_LIMIT, "m about the steady walk", 0)]
+    for values, limit, unit, start in checks:
+        worst = np.unravel_index(np.argmax(values), values.shape)
+        if values[worst] > limit:
+            name = COORDINATES[start + worst[1]]
+            raise InputError(f"{name} reaches {values[worst]:.3g} {unit}, beyond the {limit:.3g} "
+                             "a person's walk can; are the units right?",
+                             where=f"key 'coefficients', row {name!r}")
+    if abs(speed) > SPEED_LIMIT:
+        raise InputError(f"walking speed {speed:.3g} m/s is beyond {SPEED_LIMIT:g} m/s",
+                         where="key 'coefficients', row 'lower_trunk_tx'")
 
 
 def _rounded(item):

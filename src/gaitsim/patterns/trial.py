@@ -20,7 +20,7 @@ from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import Kinematics, to_gaitsim
 from gaitsim.patterns.overground import estimate_belt_speed, is_treadmill, overground
-from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.patterns.pattern import MAX_HARMONICS, GaitPattern
 from gaitsim.patterns.sources import describe
 
 @dataclass(frozen=True)
@@ -56,12 +56,14 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
 
 
 def _check_harmonics(harmonics: int, kin: Kinematics, clock: Clock) -> None:
-    """At least one harmonic, and fewer than half the samples of a stride (Nyquist)."""
+    """At least one harmonic, fewer than half the samples of a stride (Nyquist), and no more
+    than a walk takes (MAX_HARMONICS)."""
     per_stride = clock.period / float(np.median(np.diff(kin.time)))
-    limit = int(per_stride // 2) - 1
+    limit = min(int(per_stride // 2) - 1, MAX_HARMONICS)
     if not isinstance(harmonics, int) or not 1 <= harmonics <= limit:
         raise InputError(f"harmonics must be a whole number from 1 to {limit} (the samples of "
-                         f"one stride allow no more), not {harmonics!r}", where="--harmonics")
+                         f"one stride and the walk's {MAX_HARMONICS} allow no more), not "
+                         f"{harmonics!r}", where="--harmonics")
 
 
 def _belt(kin: Kinematics, events: Events, given: float | None, treadmill: bool) -> dict:

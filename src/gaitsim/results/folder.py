@@ -1,109 +1,180 @@
 """The results folder: CSV tables, OpenSim .mot files, a JSON summary and the model used.
 
-Written atomically (a temporary folder renamed into place) and reproducibly: the same run
-gives the same bytes, so nothing time-dependent (wall clock, paths) goes into the files.
+Written as the run goes: each chunk's rows are appended to the CSV tables and flushed, and
+``summary.json`` says ``running`` until the run ends, so a run killed at any moment keeps its
+samples up to the last chunk.  At the end the .mot files are made from the tables, the figures
+drawn, and the summary gets the run's status.  The same run gives the same bytes: nothing
+time-dependent (wall clock, paths) goes into the files.  The folder is a gaitsim output folder
+(outputs.py): only such a folder is ever replaced.
 """
 
 from __future__ import annotations
 
 import io
+import itertools
 import json
+import time
 from pathlib import Path
 
 import numpy as np
 
-from ..atomic import new_folder
+from ..atomic import write_text
 from ..body.skeleton import COORDINATES, REVOLUTE_NAMES, ROOT_COORDINATES
 from ..control.support import COMPONENTS
+from ..outputs import check_folder, claim_folder
 from .result import FEET, POINT_NAMES, Result
 
 FLOAT = "%.12g"
 SUMMARY = "summary.json"
+MODEL = "model.bioMod"
+TABLES = ("states.csv", "grf.csv", "points.csv", "torques.csv")
+MOT = ("coordinates.mot", "grf.mot")
+MOT_BLOCK = 20000  # rows converted at a time from a table to a .mot file
+SUMMARY_EVERY = 1.0  # s of wall time between two updates of the running summary
+TO_LAB = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], dtype=float)  # ours -> OpenSim X, Y, Z
 
 
-def _table(header: list[str], columns: list[np.ndarray], delimiter: str = ",") -> str:
-    data = np.column_stack(columns)
+def _csv(columns: list[np.ndarray], delimiter: str = ",") -> str:
+    """Rows of numbers as text, without a header."""
     buf = io.StringIO()
-    np.savetxt(buf, data, fmt=FLOAT, delimiter=delimiter, header=delimiter.join(header),
-               comments="")
+    np.savetxt(buf, np.column_stack(columns), fmt=FLOAT, delimiter=delimiter)
     return buf.getvalue()
 
 
-def _mot(name: str, header: list[str], columns: list[np.ndarray], in_degrees: bool,
-         note: str) -> str:
-    """An OpenSim storage file: a short header, then tab-separated columns."""
-    data = np.column_stack(columns)
-    head = (f"{name}\nversion=1\nnRows={data.shape[0]}\nnColumns={data.shape[1]}\n"
-            f"inDegrees={'yes' if in_degrees else 'no'}\n# {note}\nendheader\n")
-    return head + _table(header, columns, "\t")
+def headers() -> dict[str, list[str]]:
+    """Column names of each table."""
+    grf = ["time"] + [f"{f}_{a}" for f in FEET for a in ("Fx", "Fy", "Fz", "COPx", "COPy")]
+    points = ["time"] + [f"{p}_{a}" for p in POINT_NAMES for a in ("Fx", "Fy", "Fz")]
+    points += [f"{p}_{a}" for p in POINT_NAMES for a in ("x", "y", "z")]
+    return {"states.csv": ["time"] + list(COORDINATES) + [f"{c}_dot" for c in COORDINATES],
+            "grf.csv": grf, "points.csv": points,
+            "torques.csv": ["time"] + list(REVOLUTE_NAMES) + [f"support_{c}" for c in COMPONENTS]}
 
 
-def tables(result: Result) -> dict[str, str]:
-    """File name -> text of every table in the results folder."""
-    t = result.t
-    grf, cop = result.grf, result.cop
-    files = {}
-    files["states.csv"] = _table(["time"] + list(COORDINATES) + [f"{c}_dot" for c in COORDINATES],
-                                 [t, result.q, result.qdot])
-    grf_head, grf_cols = ["time"], [t]
-    for i, foot in enumerate(FEET):
-        grf_head += [f"{foot}_Fx", f"{foot}_Fy", f"{foot}_Fz", f"{foot}_COPx", f"{foot}_COPy"]
-        grf_cols += [grf[:, i, :], cop[:, i, :]]
-    files["grf.csv"] = _table(grf_head, grf_cols)
-    point_head = ["time"] + [f"{p}_{a}" for p in POINT_NAMES for a in ("Fx", "Fy", "Fz")]
-    point_head += [f"{p}_{a}" for p in POINT_NAMES for a in ("x", "y", "z")]
-    files["points.csv"] = _table(point_head, [t, result.point_forces.reshape(len(t), -1),
-                                              result.point_positions.reshape(len(t), -1)])
-    files["torques.csv"] = _table(["time"] + list(REVOLUTE_NAMES) +
-                                  [f"support_{c}" for c in COMPONENTS],
-                                  [t, result.driving_torques, result.supporting_wrench])
-    angles = np.degrees(result.q)
-    angles[:, :3] = result.q[:, :3]
-    files["coordinates.mot"] = _mot("coordinates", ["time"] + list(COORDINATES), [t, angles],
-                                    True, "gaitsim coordinates; lower_trunk_t* in m, angles in deg")
-    files["grf.mot"] = _mot("grf", *_opensim_grf(result), False,
-                            "OpenSim lab axes: X forward, Y up, Z right; N, m, N m")
-    return files
+def rows(result: Result) -> dict[str, list[np.ndarray]]:
+    """The columns of each table for the samples of result."""
+    n = len(result.t)
+    grf = [result.t]
+    for i in range(len(FEET)):
+        grf += [result.grf[:, i, :], result.cop[:, i, :]]
+    return {"states.csv": [result.t, result.q, result.qdot], "grf.csv": grf,
+            "points.csv": [result.t, result.point_forces.reshape(n, -1),
+                           result.point_positions.reshape(n, -1)],
+            "torques.csv": [result.t, result.driving_torques, result.supporting_wrench]}
 
 
-def _opensim_grf(result: Result) -> tuple[list[str], list[np.ndarray]]:
-    """Per-foot force, centre of pressure and free moment in OpenSim's lab axes."""
-    to_lab = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], dtype=float)  # ours -> (X, Y, Z)
-    head, cols = ["time"], [result.t]
-    for i, foot in enumerate(FEET):
-        force = result.grf[:, i, :] @ to_lab.T
-        cop = np.column_stack([result.cop[:, i, :], np.zeros(len(result.t))])
-        cop = np.nan_to_num(cop @ to_lab.T)
-        head += [f"ground_force_{foot}_v{a}" for a in "xyz"]
-        head += [f"ground_force_{foot}_p{a}" for a in "xyz"]
-        head += [f"ground_torque_{foot}_{a}" for a in "xyz"]
-        cols += [force, cop, np.zeros((len(result.t), 3))]
-    return head, cols
+class ResultsFolder:
+    """A results folder being written; checked when made (before any work), claimed by
+    :meth:`start`, fed chunk by chunk (:meth:`add`), closed by :meth:`finish`."""
 
+    def __init__(self, dest: str | Path, figures: tuple[str, ...] = (), where: str = "out"):
+        self.path = check_folder(dest, where)
+        self.figures, self.where = figures, where
+        self.files: dict[str, io.TextIOBase] = {}
+        self.samples, self.t_span, self.parameters = 0, [None, None], {}
+        self._summary_at = 0.0
 
-def summary(result: Result) -> dict:
-    """How the run went, with every parameter and version."""
-    return {"status": result.status, "message": result.message,
-            "t_start": float(result.t[0]), "t_end": float(result.t[-1]),
-            "samples": int(len(result.t)), "solver_stats": result.solver_stats,
-            "coordinates": list(COORDINATES), "root_coordinates": list(ROOT_COORDINATES),
-            "parameters": result.parameters}
+    def start(self, biomod: str, parameters: dict) -> None:
+        names = (*TABLES, *MOT, SUMMARY, MODEL, *self.figures)
+        claim_folder(self.path, names, self.where)
+        self.parameters = parameters
+        write_text(self.path / MODEL, biomod)
+        self._write_summary({"status": "running", "message": "the run has not ended (still "
+                             "going, or killed): the tables hold its samples up to t_end"})
+        for name, header in headers().items():
+            self.files[name] = open(self.path / name, "w", encoding="utf-8", newline="\n")
+            self.files[name].write(",".join(header) + "\n")
+
+    def add(self, chunk: Result) -> None:
+        """Append a chunk's samples to the tables and flush them."""
+        if not len(chunk.t):
+            return
+        for name, columns in rows(chunk).items():
+            self.files[name].write(_csv(columns))
+            self.files[name].flush()
+        self.samples += len(chunk.t)
+        self.t_span = [self.t_span[0] if self.t_span[0] is not None else float(chunk.t[0]),
+                       float(chunk.t[-1])]
+        if time.monotonic() - self._summary_at > SUMMARY_EVERY:
+            self._write_summary({"status": "running", "message": "the run has not ended"})
+
+    def finish(self, run: dict, extra: dict | None = None, figures: dict | None = None) -> Path:
+        """Close the tables, write the .mot files, the figures (name -> matplotlib Figure) and
+        the summary with the run's status (``run``: status, message, solver_stats)."""
+        from ..viz.plots import save
+
+        for handle in self.files.values():
+            handle.close()
+        _coordinates_mot(self.path, self.samples)
+        _grf_mot(self.path, self.samples)
+        for name, fig in (figures or {}).items():
+            save(fig, self.path / name)
+        self._write_summary({"status": run["status"], "message": run["message"],
+                             "solver_stats": run["solver_stats"], **(extra or {})})
+        return self.path
+
+    def _write_summary(self, doc: dict) -> None:
+        self._summary_at = time.monotonic()
+        doc = {"t_start": self.t_span[0], "t_end": self.t_span[1], "samples": self.samples,
+               "solver_stats": {}, "coordinates": list(COORDINATES),
+               "root_coordinates": list(ROOT_COORDINATES), "parameters": self.parameters,
+               **doc}
+        write_text(self.path / SUMMARY, json.dumps(doc, indent=1, sort_keys=True) + "\n")
 
 
 def write_results(result: Result, dest: str | Path, biomod: str, extra: dict | None = None,
                   figures: dict | None = None) -> Path:
-    """Write the whole results folder at ``dest`` (replacing an old one atomically).
+    """Write a whole result held in memory as a results folder at ``dest``."""
+    folder = ResultsFolder(dest, tuple(figures or ()))
+    folder.start(biomod, result.parameters)
+    folder.add(result)
+    return folder.finish({"status": result.status, "message": result.message,
+                          "solver_stats": result.solver_stats}, extra, figures)
 
-    ``extra`` joins the summary; ``figures`` (file name -> matplotlib Figure) become PNGs.
-    """
-    from ..viz.plots import save
 
-    with new_folder(dest) as tmp:
-        for name, text in tables(result).items():
-            (tmp / name).write_text(text)
-        doc = {**summary(result), **(extra or {})}
-        (tmp / SUMMARY).write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
-        (tmp / "model.bioMod").write_text(biomod)
-        for name, fig in (figures or {}).items():
-            save(fig, tmp / name)
-    return Path(dest)
+def _blocks(path: Path):
+    """The numbers of a table, MOT_BLOCK rows at a time (the header skipped)."""
+    with open(path, encoding="utf-8") as table:
+        next(table)
+        while lines := list(itertools.islice(table, MOT_BLOCK)):
+            yield np.loadtxt(lines, delimiter=",", ndmin=2)
+
+
+def _mot(path: Path, name: str, header: list[str], n_rows: int, note: str, blocks) -> None:
+    """An OpenSim storage file: a short header, then tab-separated columns, block by block."""
+    with open(path, "w", encoding="utf-8", newline="\n") as out:
+        out.write(f"{name}\nversion=1\nnRows={n_rows}\nnColumns={len(header)}\n"
+                  f"inDegrees={'yes' if name == 'coordinates' else 'no'}\n# {note}\nendheader\n")
+        out.write("\t".join(header) + "\n")
+        for block in blocks:
+            out.write(_csv([block], "\t"))
+
+
+def _coordinates_mot(folder: Path, n_rows: int) -> None:
+    def converted():
+        for block in _blocks(folder / "states.csv"):
+            angles = block[:, 1:1 + len(COORDINATES)].copy()
+            angles[:, 3:] = np.degrees(angles[:, 3:])
+            yield np.column_stack([block[:, 0], angles])
+    _mot(folder / "coordinates.mot", "coordinates", ["time"] + list(COORDINATES), n_rows,
+         "gaitsim coordinates; lower_trunk_t* in m, angles in deg", converted())
+
+
+def _grf_mot(folder: Path, n_rows: int) -> None:
+    """Per-foot force, centre of pressure and free moment in OpenSim's lab axes."""
+    head = ["time"]
+    for foot in FEET:
+        head += [f"ground_force_{foot}_v{a}" for a in "xyz"]
+        head += [f"ground_force_{foot}_p{a}" for a in "xyz"]
+        head += [f"ground_torque_{foot}_{a}" for a in "xyz"]
+
+    def converted():
+        for block in _blocks(folder / "grf.csv"):
+            cols = [block[:, 0]]
+            for i in range(len(FEET)):
+                force, cop = block[:, 1 + 5 * i:4 + 5 * i], block[:, 4 + 5 * i:6 + 5 * i]
+                cop = np.nan_to_num(np.column_stack([cop, np.zeros(len(block))]) @ TO_LAB.T)
+                cols += [force @ TO_LAB.T, cop, np.zeros((len(block), 3))]
+            yield np.column_stack(cols)
+    _mot(folder / "grf.mot", "grf", head, n_rows,
+         "OpenSim lab axes: X forward, Y up, Z right; N, m, N m", converted())

@@ -93,14 +93,18 @@ class Result:
         cop[fz < COP_MIN_FORCE] = np.nan
         return cop
 
+    @staticmethod
+    def parameters_of(compiled, params, pattern, settings) -> dict:
+        """Everything that decided a run's numbers, as JSON-ready values."""
+        return {"model": _plain(params), "integrator": _plain(settings),
+                "pattern": {"period": float(pattern.period),
+                            "coefficients": np.asarray(pattern.coefficients).tolist()},
+                "subject": _plain(compiled.model.subject), "versions": versions(),
+                "compiled": compiled.compiled}
+
     @classmethod
-    def from_outputs(cls, compiled, t, x, out, params, pattern, settings, **run) -> "Result":
-        """Assemble a result from the states and the model's outputs at every sample."""
-        parameters = {"model": _plain(params), "integrator": _plain(settings),
-                      "pattern": {"period": float(pattern.period),
-                                  "coefficients": np.asarray(pattern.coefficients).tolist()},
-                      "subject": _plain(compiled.model.subject), "versions": versions(),
-                      "compiled": compiled.compiled}
+    def from_outputs(cls, t, x, out, parameters: dict, **run) -> "Result":
+        """The result of samples t with states x and the model's outputs at each."""
         return cls(t=t, q=x[:, :N_Q], qdot=x[:, N_Q:], qddot=out["qddot"],
                    point_positions=out["positions"], point_forces=out["forces"],
                    driving_torques=out["driving"], supporting_wrench=out["support"],
@@ -108,3 +112,14 @@ class Result:
                    targets=out["target"], virtual_torques=out["virtual"],
                    virtual_wrench=out["wanted"], parameters=parameters, **run)
 
+    @classmethod
+    def joined(cls, parts: list["Result"], **run) -> "Result":
+        """One result of consecutive parts (chunks of one run), with the run's status."""
+        arrays = {f.name: np.concatenate([getattr(r, f.name) for r in parts])
+                  for f in fields(cls) if f.name in SAMPLED}
+        return cls(**arrays, parameters=parts[0].parameters, **run)
+
+
+SAMPLED = ("t", "q", "qdot", "qddot", "point_positions", "point_forces", "driving_torques",
+           "supporting_wrench", "landmarks", "support_weights", "targets", "virtual_torques",
+           "virtual_wrench")
