@@ -150,6 +150,7 @@ def _walk(args) -> int:
 
 
 def _tune(args) -> int:
+    from . import interrupts
     from .outputs import check_file, json_format
     from .tune import FORMAT, TuneSettings, tune, write
 
@@ -164,8 +165,9 @@ def _tune(args) -> int:
     write(found, args.out)
     print(f"best cost {found['cost']:.3f}: " + ", ".join(
         f"{k} {v:.4g}" for k, v in found["gains"].items()))
-    print(f"wrote {args.out}")
-    return 0
+    print(f"wrote {args.out} ({found['status']})")
+    stopped = interrupts.requested()
+    return 128 + stopped if stopped else 0
 
 
 def _scaled_bodies(text: str) -> tuple:

@@ -80,6 +80,11 @@ def deferred():
             handler.deferring -= 1
 
 
+def requested() -> int | None:
+    """The signal that asked the enclosing :func:`catching` to stop, if any."""
+    return _active.signum if _active is not None else None
+
+
 @contextmanager
 def _nothing():
     yield _active

@@ -216,7 +216,6 @@ class Run:
         yield self._chunk(first, self.x0[None, :], self.compiled.evaluate_outputs(
             first, self.x0[None, :], self.p))
         self.status = "complete"
-        start = time.perf_counter()
         bar = tqdm(total=round(duration, 6), unit="s", disable=not progress, file=sys.stderr,
                    bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}]")
         try:
@@ -224,7 +223,6 @@ class Run:
                 yield from self._integrate(int(round(duration / dt)), dt, bar, requested)
         finally:
             bar.close()
-            self.wall_seconds += time.perf_counter() - start
 
     def _integrate(self, n_samples: int, dt: float, bar, requested) -> Iterator[Result]:
         per_chunk = max(1, int(round(self.settings.chunk / dt)))
@@ -234,6 +232,7 @@ class Run:
             if requested():
                 self._interrupted(requested(), t0)
                 return
+            start = time.perf_counter()
             take = min(per_chunk, n_samples - done)
             p_chunk[t0_slot] = t0
             x, counted, failure = _integrate(self.compiled, x_end, p_chunk, take, dt,
@@ -242,6 +241,7 @@ class Run:
             if failure:
                 self.status, self.message, take = "failed", failure, len(x)
                 if not take:
+                    self.wall_seconds += time.perf_counter() - start
                     return
             t = t0 + dt * np.arange(1, take + 1)
             out = self.compiled.evaluate_outputs(t, x, self.p)
@@ -250,10 +250,9 @@ class Run:
                 keep, self.status, self.message = ended
                 t, x, out = t[:keep + 1], x[:keep + 1], {k: v[:keep + 1] for k, v in out.items()}
             t0, x_end, done = float(t[-1]), x[-1], done + take
+            self.wall_seconds += time.perf_counter() - start  # not the caller's time
             bar.update(take * dt)
             yield self._chunk(t, x, out)
-        if self.status == "complete" and requested():
-            self._interrupted(requested(), t0)
 
     def _interrupted(self, signum: int, t: float) -> None:
         self.status, self.signal = "interrupted", signum

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from multiprocessing import get_context
 
 import numpy as np
 
+from . import interrupts
 from .parameters import check, param
 from .simulate import IntegratorSettings
 
@@ -78,7 +80,8 @@ def _models(subject_path, settings: TuneSettings) -> dict:
 def _setup(subject_path, settings: TuneSettings) -> None:
     """Each worker compiles nothing: it loads the cached models once, and fits the pattern and
     the start to each body and stiffness k walked (the static penetration depends on it), as a
-    walk with that k does."""
+    walk with that k does.  Ctrl-C is the parent's to handle: workers ignore it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     from .dynamics import compile_model
     from .patterns import default_pattern
     from .walking import fit_to_subject, initial_state, walk_parameters
@@ -155,20 +158,25 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
     es = cma.CMAEvolutionStrategy(start, settings.sigma,
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
-    history = []
+    history, status = [], "complete"
     with get_context("spawn").Pool(workers, _setup, (subject_path, settings)) as pool:
-        while not es.stop():
-            start = time.perf_counter()
-            candidates = es.ask()
-            costs = pool.map(cost, candidates)
-            es.tell(candidates, costs)
-            history.append({"generation": es.countiter, "best": min(costs),
-                            "median": float(np.median(costs))})
-            print(f"generation {es.countiter}: best {min(costs):.3f}, median "
-                  f"{np.median(costs):.3f} ({time.perf_counter() - start:.0f} s)", file=log)
+        try:
+            while not es.stop():
+                start = time.perf_counter()
+                candidates = es.ask()
+                costs = pool.map(cost, candidates)
+                es.tell(candidates, costs)
+                history.append({"generation": es.countiter, "best": min(costs),
+                                "median": float(np.median(costs))})
+                print(f"generation {es.countiter}: best {min(costs):.3f}, median "
+                      f"{np.median(costs):.3f} ({time.perf_counter() - start:.0f} s)", file=log)
+        except interrupts.Interrupted as stop:
+            if not history:
+                raise
+            status = f"interrupted by {stop} after {len(history)} generations"
     best = es.result.xbest
-    return {"format": FORMAT, "gains": _gains(best), "cost": float(es.result.fbest), "history": history,
-            "start": shipped,
+    return {"format": FORMAT, "status": status, "gains": _gains(best),
+            "cost": float(es.result.fbest), "history": history, "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": workers, "weights": {"fall": FALL_WEIGHT,
                                                        "effort": EFFORT_WEIGHT,

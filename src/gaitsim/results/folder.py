@@ -29,7 +29,7 @@ SUMMARY = "summary.json"
 MODEL = "model.bioMod"
 TABLES = ("states.csv", "grf.csv", "points.csv", "torques.csv")
 MOT = ("coordinates.mot", "grf.mot")
-MOT_BLOCK = 20000  # rows converted at a time from a table to a .mot file
+MOT_BLOCK = 2000  # rows converted at a time from a table to a .mot file (memory ~ 5 kB a row)
 SUMMARY_EVERY = 1.0  # s of wall time between two updates of the running summary
 TO_LAB = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], dtype=float)  # ours -> OpenSim X, Y, Z
 
