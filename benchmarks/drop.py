@@ -25,8 +25,9 @@ from gaitsim.body.skeleton import COORDINATES
 from gaitsim.body.subject import load_subject
 from gaitsim.dynamics import Model, compile_model
 from gaitsim.export.mujoco import mjcf_text
-from gaitsim.scenarios import stand
-from gaitsim.simulate import IntegratorSettings, pack_parameters, simulate
+from gaitsim.walking.scenarios import stand
+from gaitsim.dynamics import pack_parameters
+from gaitsim.simulate import IntegratorSettings, simulate
 
 DURATION, DROP = 2.0, 0.005  # s, m
 

@@ -4,13 +4,14 @@ the sway correction that puts the needed centre of pressure under the stance foo
 import numpy as np
 import pytest
 
-from gaitsim.balance import balance_sway, momentum_function, required_cop_y
-from gaitsim.body.biomod import GRAVITY
+from gaitsim.walking.balance import balance_sway, momentum_function, required_cop_y
+from gaitsim.common.physics import GRAVITY
 from gaitsim.body.skeleton import index
 from gaitsim.control.support import SupportingWrench
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.symmetry import half_stride_later
-from gaitsim.simulate import ModelParameters, simulate
+from gaitsim.dynamics import ModelParameters
+from gaitsim.simulate import simulate
 from gaitsim.walking import fit_to_subject, initial_state
 
 

@@ -5,7 +5,8 @@ import json
 import pytest
 
 from gaitsim.body.subject import load_subject, scale_subject
-from gaitsim.cli import _scaled_bodies, main
+from gaitsim.cli import main
+from gaitsim.cli.tools import scaled_bodies
 
 FILES = {".gaitsim", "states.csv", "grf.csv", "points.csv", "torques.csv", "coordinates.mot", "grf.mot",
          "summary.json", "model.bioMod", "grf.png"}
@@ -54,7 +55,7 @@ def test_walk_writes_summary_and_plots(tmp_path, compiled, trials):
 
 def test_walk_of_a_scaled_subject_scales_its_gains(tmp_path):
     """--height and --mass walk the average male scaled to that body, with the gains scaled to
-    it (control/scaling.py): the summary records both."""
+    it (walking/scaling.py): the summary records both."""
     out = tmp_path / "small"
     assert main(["walk", "--height", "1.55", "--mass", "50", "--duration", "0.5",
                  "--out", str(out), "--quiet"]) == 0
@@ -114,5 +115,5 @@ def test_tune_bad_scaled_subjects_exit_2(tmp_path, capsys, value):
 
 
 def test_tune_scaled_subjects_are_read():
-    assert _scaled_bodies("1.60x55,1.95x95") == ((1.6, 55.0), (1.95, 95.0))
-    assert _scaled_bodies("none") == ()
+    assert scaled_bodies("1.60x55,1.95x95") == ((1.6, 55.0), (1.95, 95.0))
+    assert scaled_bodies("none") == ()

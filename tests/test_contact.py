@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gaitsim.contact import ContactParameters, damping, friction_coefficient, point_force
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 
 P = ContactParameters()
 K, CMAX, H, MU, LAM, EPS = P.as_list()

@@ -3,12 +3,14 @@
 import numpy as np
 import pytest
 
-from gaitsim.body.biomod import GRAVITY
+from gaitsim.common.physics import GRAVITY
 from gaitsim.body.skeleton import N_Q, index
 from gaitsim.control.driving import DrivingTorques
 from gaitsim.control.support import SupportingWrench
-from gaitsim.scenarios import HeldPose, stand
-from gaitsim.simulate import IntegratorSettings, ModelParameters, pack_parameters, simulate
+from gaitsim.walking.scenarios import HeldPose, stand
+from gaitsim.dynamics import ModelParameters, pack_parameters
+from gaitsim.dynamics.newton import dae_jacobian
+from gaitsim.simulate import IntegratorSettings, simulate
 
 FREE = ModelParameters(driving=DrivingTorques(on=False), support=SupportingWrench.off(),
                        contact_on=False)
@@ -38,7 +40,7 @@ def test_compiled_jacobian_equals_the_interpreted_one(compiled):
     """The compiled Newton Jacobian equals the same expression evaluated by CasADi."""
     p = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)), 0.0)
     jac = compiled.jacobian()
-    interpreted = compiled.model.dae_jacobian(compiled.model.dae_function())
+    interpreted = dae_jacobian(compiled.model, compiled.model.dae_function())
     for x in _random_states(5, seed=3):
         a = np.array(jac(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
         b = np.array(interpreted(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
@@ -172,11 +174,11 @@ def test_without_a_compiler_the_interpreter_is_used(monkeypatch, compiled):
     """No C compiler: CasADi's interpreter, said so, and the same right-hand side."""
     import io
 
-    from gaitsim import dynamics
+    from gaitsim.dynamics import build
 
-    monkeypatch.setattr(dynamics, "find_compiler", lambda: None)
+    monkeypatch.setattr(build, "find_compiler", lambda: None)
     log = io.StringIO()
-    interpreted = dynamics.compile_model(compiled.model, log=log)
+    interpreted = build.compile_model(compiled.model, log=log)
     assert not interpreted.compiled and "interpreter" in log.getvalue()
     p = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)), 0.0)
     x = _random_states(1, seed=7)[0]

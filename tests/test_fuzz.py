@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 
 from gaitsim.body.subject import default_subject_path
 from gaitsim.cli import main
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
 from gaitsim.patterns.pattern import GaitPattern
-from gaitsim.simulate import ModelParameters, pack_parameters
+from gaitsim.dynamics import ModelParameters, pack_parameters
 
 from conftest import TRIALS
 

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from gaitsim import dynamics
+from gaitsim import walk as walk_module
 from gaitsim.cli import main
 from gaitsim.simulate import simulate
 from gaitsim.walking import default_walk_parameters, fit_to_subject, initial_state
@@ -76,7 +76,7 @@ def test_an_interrupt_before_the_run_exits_130_and_writes_nothing(tmp_path, caps
         time.sleep(5)
         raise AssertionError("the signal did not interrupt")
 
-    monkeypatch.setattr(dynamics, "compile_model", interrupted_build)
+    monkeypatch.setattr(walk_module, "compile_model", interrupted_build)
     out = tmp_path / "walk"
     assert main(["walk", "--out", str(out), "--quiet"]) == 130
     err = capsys.readouterr().err

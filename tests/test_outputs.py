@@ -6,7 +6,7 @@ import json
 import pytest
 
 from gaitsim.cli import main
-from gaitsim.outputs import MARKER
+from gaitsim.common.outputs import MARKER
 
 QUICK = ["--duration", "0.05", "--quiet"]
 

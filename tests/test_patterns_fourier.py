@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from gaitsim.body.skeleton import COORDINATES, euler_zyx_matrix, leg_revolutes
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns import GaitPattern, default_pattern, fourier_targets
 from gaitsim.patterns.fit import fit_coefficients
 from gaitsim.patterns.symmetry import ALTERNATING, EVERY_STEP, FORWARD, RIGHT_LEG, left_of, terms

@@ -8,8 +8,8 @@ import argparse
 import numpy as np
 import pytest
 
-from gaitsim.errors import InputError
-from gaitsim.patterns.command import RESIDUALS_CSV, RESIDUALS_PNG, add_parser, run
+from gaitsim.common.errors import InputError
+from gaitsim.cli.fit import RESIDUALS_CSV, RESIDUALS_PNG, add_parser, run
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import to_gaitsim
 from gaitsim.patterns.trial import fit_trial

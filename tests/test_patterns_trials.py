@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from gaitsim.body.skeleton import COORDINATES
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
-from gaitsim.patterns.command import add_parser, run
+from gaitsim.cli.fit import add_parser, run
 from gaitsim.patterns.events import events_from_forces, events_from_kinematics
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.measurements import read_table

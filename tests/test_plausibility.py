@@ -9,13 +9,13 @@ import shutil
 import numpy as np
 import pytest
 
-from gaitsim import dynamics
+from gaitsim.dynamics import build as build_module
 from gaitsim.body.subject import default_subject_path, load_subject
 from gaitsim.cli import main
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
-from gaitsim.scenarios import stand
-from gaitsim.simulate import pack_parameters
+from gaitsim.walking.scenarios import stand
+from gaitsim.dynamics import pack_parameters
 from gaitsim.walking import Fall
 
 IK = "opensim_subject01_treadmill/subject01_walk1_ik.mot"
@@ -148,12 +148,12 @@ def _cached(compiled, tmp_path, monkeypatch):
     shutil.copy(compiled.library.with_suffix(".sha256"), tmp_path)
     builds = []
 
-    def build(model, cc, lib):  # the real build takes half a minute: install a good copy
+    def fake_build(model, cc, lib):  # the real build takes half a minute: install a good copy
         builds.append(lib)
         shutil.copy(compiled.library, tmp_path / "built.so")
-        dynamics.install(tmp_path / "built.so", lib)
+        build_module.install(tmp_path / "built.so", lib)
 
-    monkeypatch.setattr(dynamics, "_build", build)
+    monkeypatch.setattr(build_module, "_build", fake_build)
     return tmp_path / compiled.library.name, builds
 
 
@@ -162,10 +162,10 @@ def _cached(compiled, tmp_path, monkeypatch):
 def test_a_damaged_cached_library_is_rebuilt_not_loaded(tmp_path, monkeypatch, compiled,
                                                         damage):
     lib, builds = _cached(compiled, tmp_path, monkeypatch)
-    dynamics.compile_model(compiled.model)
+    build_module.compile_model(compiled.model)
     assert builds == []  # intact: loaded
     lib.write_bytes(damage(lib.read_bytes()))
-    again = dynamics.compile_model(compiled.model)
+    again = build_module.compile_model(compiled.model)
     assert builds == [lib] and lib.read_bytes() == compiled.library.read_bytes()
     x0, params, pattern = stand(compiled.model.subject)
     p = pack_parameters(params, pattern)

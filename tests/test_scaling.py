@@ -1,4 +1,4 @@
-"""Gains for another body (control/scaling.py): dynamic similarity, checked on a pendulum."""
+"""Gains for another body (walking/scaling.py): dynamic similarity, checked on a pendulum."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitsim.body.subject import load_subject, scale_subject
-from gaitsim.control.scaling import for_body
+from gaitsim.walking.scaling import for_body
 from gaitsim.walking import default_walk_parameters
 
 

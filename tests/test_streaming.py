@@ -7,7 +7,7 @@ import pytest
 from gaitsim.analysis.gait import Strides, summary
 from gaitsim.patterns import default_pattern
 from gaitsim.results.folder import TABLES, ResultsFolder, write_results
-from gaitsim.results.result import Result
+from gaitsim.simulate.result import Result
 from gaitsim.results.window import Window
 from gaitsim.simulate import Run
 from gaitsim.walking import default_walk_parameters, fit_to_subject, initial_state

@@ -6,7 +6,7 @@ import pytest
 
 from gaitsim.body.subject import default_subject_path, load_subject, scale_subject
 from gaitsim.cli import main
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 
 DEFAULT = default_subject_path().read_text()
 

@@ -16,7 +16,7 @@ def test_one_generation_from_the_shipped_gains(compiled):
     assert found["start"] == tuned_gains()
     assert len(found["history"]) == 1 and found["cost"] >= 0.0
     for name, value in found["gains"].items():
-        assert TUNABLE[name][1] <= value <= TUNABLE[name][2]
+        assert TUNABLE[name][0] <= value <= TUNABLE[name][1]
     tuning._setup(None, settings)  # the same judgement, in this process
-    z = np.array([np.log(found["gains"][name] / TUNABLE[name][0]) for name in TUNABLE])
+    z = np.array([np.log(found["gains"][name] / found["start"][name]) for name in TUNABLE])
     assert tuning.cost(z) == pytest.approx(found["cost"], rel=1e-6)

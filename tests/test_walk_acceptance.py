@@ -12,9 +12,9 @@ import pytest
 
 from gaitsim.analysis.gait import summary
 from gaitsim.analysis.validation import against_plates
-from gaitsim.body.biomod import GRAVITY
+from gaitsim.common.physics import GRAVITY
 from gaitsim.body.subject import load_subject, scale_subject
-from gaitsim.control.scaling import for_body
+from gaitsim.walking.scaling import for_body
 from gaitsim.dynamics import Model, compile_model
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.forceplates import read_force_plates
@@ -90,7 +90,7 @@ def test_walks_with_contact_constants_20_percent_off(compiled, name, factor):
     (1.55, 50.0, 0.5), (1.95, 95.0, 0.5), (1.60, 55.0, 0.5), (1.75, 90.0, 0.5),
     (1.90, 110.0, 1.5), (1.45, 40.0, 1.5)])
 def test_scaled_subjects_walk_20_s(height, mass, lateral):
-    """The default gains, scaled to the body (control/scaling.py), are not the default
+    """The default gains, scaled to the body (walking/scaling.py), are not the default
     subject's alone: smaller, larger, lighter and heavier people (scale_subject) walk the
     default pattern 20 s too.  1.55 m, 1.95 m and 1.90 m were in the search that found the
     gains, the others not; the heaviest and the smallest drift sideways by 0.96 and 0.92 m

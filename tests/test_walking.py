@@ -7,15 +7,16 @@ from scipy.spatial.transform import Rotation
 
 from gaitsim.analysis.gait import summary
 from gaitsim.analysis.validation import stances
-from gaitsim.body.biomod import GRAVITY
+from gaitsim.common.physics import GRAVITY
 from gaitsim.body.skeleton import N_Q, REVOLUTE_NAMES, index, leg_revolutes
 from gaitsim.control.driving import DrivingTorques, driving_torque
 from gaitsim.control.phases import support_weight
 from gaitsim.control.stabilisers import Stabilisers, target_offsets
 from gaitsim.control.support import ForceGains, SupportingWrench, TorqueGains
 from gaitsim.patterns import default_pattern
-from gaitsim.scenarios import stand
-from gaitsim.simulate import ModelParameters, simulate
+from gaitsim.walking.scenarios import stand
+from gaitsim.dynamics import ModelParameters
+from gaitsim.simulate import simulate
 from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
 J = {n: i for i, n in enumerate(REVOLUTE_NAMES)}

@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass
 
 import casadi as ca
 
-from .parameters import check, param
+from gaitsim.common.parameters import check, param
 
 SQRT_GUARD = 1e-20  # m^2/s^2: keeps d(sqrt)/dv finite at zero sliding speed (engine.md)
 

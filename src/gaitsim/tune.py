@@ -10,19 +10,26 @@ Gains are searched on a log scale within the bounds of walking.TUNABLE.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import signal
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing import get_context
 
+import cma
 import numpy as np
 
-from . import interrupts
-from .parameters import check, param
-from .simulate import IntegratorSettings
+from gaitsim.body.subject import load_subject
+from gaitsim.common import interrupts
+from gaitsim.common.atomic import write_text
+from gaitsim.common.parameters import check, param
+from gaitsim.simulate import IntegratorSettings
+from gaitsim.walk import Walk
+from gaitsim.walking import TUNABLE, tuned_gains, walk_parameters
 
 FORMAT = "gaitsim-tuned-gains/1"
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
@@ -36,8 +43,7 @@ _worker: dict = {}
 class TuneSettings:
     """How candidates are judged: each walks ``duration`` seconds with the nominal contact law
     and with each of ``variations`` (contact parameter, factor); its cost is the mean, so that
-    the gains found are robust rather than lucky (a gain set tuned on 8 s nominal walks only
-    fell at 14.5 s of a 20 s walk)."""
+    the gains found are robust rather than lucky."""
 
     duration: float = param(20.0, "s", 0.1, 600.0, "walk of each candidate")
     generations: int = param(8, "1", 1, 1000, "CMA-ES generations")
@@ -51,30 +57,23 @@ class TuneSettings:
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
     subjects: tuple = ((1.55, 50.0), (1.95, 95.0), (1.90, 110.0))  # (height m, mass kg):
     # scale_subject of the subject, each walked with the nominal contact law and its gains
-    # scaled to it (control/scaling.py), so that the gains are not one body's
+    # scaled to it (walking/scaling.py), so that the gains are not one body's
 
     def __post_init__(self):
         check(self, "tune.")
 
 
-def _gains(z: np.ndarray) -> dict[str, float]:
-    from .walking import TUNABLE
-
-    out = {}
-    for name, zi in zip(TUNABLE, z):
-        default, low, high = TUNABLE[name]
-        out[name] = float(np.clip(default * np.exp(zi), low, high))
-    return out
+def _gains(z: np.ndarray, reference: dict[str, float]) -> dict[str, float]:
+    """Gains on a log scale about the reference, within TUNABLE's bounds."""
+    return {name: float(np.clip(reference[name] * np.exp(zi), *TUNABLE[name]))
+            for name, zi in zip(TUNABLE, z)}
 
 
-def _models(subject_path, settings: TuneSettings) -> dict:
-    """The subject (key None) and its scaled versions (key (height, mass))."""
-    from .body.subject import load_subject, scale_subject
-    from .dynamics import Model
-
+def _walks(subject_path, settings: TuneSettings) -> dict:
+    """The subject's walk (key None) and its scaled bodies' (key (height, mass))."""
     subject = load_subject(subject_path)
-    return {None: Model(subject)} | {
-        (h, m): Model(scale_subject(subject, h, m)) for h, m in settings.subjects}
+    return {None: Walk(subject)} | {(h, m): Walk(subject, height=h, mass=m)
+                                    for h, m in settings.subjects}
 
 
 def _setup(subject_path, settings: TuneSettings) -> None:
@@ -82,32 +81,22 @@ def _setup(subject_path, settings: TuneSettings) -> None:
     the start to each body and stiffness k walked (the static penetration depends on it), as a
     walk with that k does.  Ctrl-C is the parent's to handle: workers ignore it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from .dynamics import compile_model
-    from .patterns import default_pattern
-    from .walking import fit_to_subject, initial_state, walk_parameters
-
-    nominal = walk_parameters({}).contact.k
-    varied = {nominal * f for name, f in settings.variations if name == "k"}
-    compiled, starts = {}, {}
-    quiet = open(os.devnull, "w")
-    models = _models(subject_path, settings)
-    for key, model in models.items():
-        compiled[key] = compile_model(model, log=quiet)
-        for k in {nominal} | (varied if key is None else set()):  # scaled bodies: nominal k
-            pattern = fit_to_subject(default_pattern(), model, k)
-            starts[key, k] = (pattern, initial_state(pattern, model, k))
-    _worker.update(compiled=compiled, starts=starts, settings=settings,
-                   reference=models[None].subject)
+    nominal = walk_parameters()
+    ks = {nominal.contact.k * f for name, f in settings.variations if name == "k"}
+    starts = {}
+    with contextlib.redirect_stderr(io.StringIO()):
+        for body, walk in _walks(subject_path, settings).items():
+            for k in {nominal.contact.k} | (ks if body is None else set()):  # scaled: nominal k
+                start = walk.varied(replace(nominal, contact=replace(nominal.contact, k=k)))
+                start.compiled, start.x0  # noqa: B018 (load and fit once)
+                starts[body, k] = start
+    _worker.update(starts=starts, settings=settings, reference=tuned_gains())
 
 
 def cost(z: np.ndarray) -> float:
     """One candidate's cost: the mean over the nominal walk, the contact variations and the
     scaled subjects."""
-    from dataclasses import replace
-
-    from .walking import walk_parameters
-
-    params = walk_parameters(_gains(z))
+    params = walk_parameters(_gains(z, _worker["reference"]))
     settings: TuneSettings = _worker["settings"]
     runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
         name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
@@ -117,23 +106,12 @@ def cost(z: np.ndarray) -> float:
 
 def _walk_cost(body, params) -> float:
     """Fall, external effort and deviation of one walk of a body (None: the subject), its
-    gains scaled to that body (control/scaling.py)."""
-    from .body.biomod import GRAVITY
-    from .control.scaling import for_body
-    from .simulate import simulate
-    from .walking import Fall
-
-    w = _worker
-    s: TuneSettings = w["settings"]
-    compiled = w["compiled"][body]
-    pattern, x0 = w["starts"][body, params.contact.k]
-    params = for_body(params, compiled.model.subject, w["reference"])
-    result = simulate(compiled, x0, params, pattern, s.duration,
-                      IntegratorSettings(rtol=s.rtol, atol=s.rtol),
-                      progress=False, stop=Fall())
+    gains scaled to that body (walking/scaling.py)."""
+    s: TuneSettings = _worker["settings"]
+    walk = _worker["starts"][body, params.contact.k].varied(params)
+    result = walk.run(s.duration, IntegratorSettings(rtol=s.rtol, atol=s.rtol))
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
-    weight = compiled.model.subject.segment_mass * GRAVITY
-    effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / weight
+    effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / walk.weight
     error = result.targets[:, :6] - result.q[:, :6]
     deviation = np.sqrt(np.mean(error[:, :3] ** 2)) + np.sqrt(np.mean(error[:, 3] ** 2))
     failed = 1.0 if result.status == "failed" else 0.0
@@ -144,18 +122,11 @@ def _walk_cost(body, params) -> float:
 def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: int | None = None,
          log=sys.stderr) -> dict:
     """Run CMA-ES; return the best gains with the history of how they were found."""
-    import cma
-
-    from .dynamics import compile_model
-
-    for model in _models(subject_path, settings).values():
-        compile_model(model)  # build the caches once, before the workers
+    for walk in _walks(subject_path, settings).values():
+        walk.compiled  # noqa: B018 (build the caches once, before the workers)
     workers = workers or os.cpu_count() or 1
-    from .walking import TUNABLE, tuned_gains
-
     shipped = tuned_gains()  # the search goes on from the shipped result
-    start = [np.log(shipped[name] / TUNABLE[name][0]) for name in TUNABLE]
-    es = cma.CMAEvolutionStrategy(start, settings.sigma,
+    es = cma.CMAEvolutionStrategy(np.zeros(len(TUNABLE)), settings.sigma,
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
     history, status = [], "complete"
@@ -175,7 +146,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                 raise
             status = f"interrupted by {stop} after {len(history)} generations"
     best = es.result.xbest
-    return {"format": FORMAT, "status": status, "gains": _gains(best),
+    return {"format": FORMAT, "status": status, "gains": _gains(best, shipped),
             "cost": float(es.result.fbest), "history": history, "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": workers, "weights": {"fall": FALL_WEIGHT,
@@ -184,6 +155,4 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
 
 
 def write(found: dict, path) -> None:
-    from .atomic import write_text
-
     write_text(path, json.dumps(found, indent=1, sort_keys=True) + "\n")

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..body.skeleton import index
-from ..control.support import COMPONENTS
-from ..results.result import Result
+from gaitsim.body.skeleton import index
+from gaitsim.control.support import COMPONENTS
+from gaitsim.simulate.result import Result
 
 ON = 0.5  # support weight at which a foot counts as landed
 X, Y, YAW = index("lower_trunk_tx"), index("lower_trunk_ty"), index("lower_trunk_yaw")

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .skeleton import SIDES, TRUNK_REVOLUTE, Revolute, leg_revolutes
-from .subject import CONTACT_POINTS, Subject
+from gaitsim.body.skeleton import SIDES, TRUNK_REVOLUTE, Revolute, leg_revolutes
+from gaitsim.body.subject import CONTACT_POINTS, Subject
+from gaitsim.common.physics import GRAVITY
 
-GRAVITY = 9.81  # m/s^2
 _HALF_TURN = {  # a frame turned so that its own axis letter points along -axis
     0: np.diag([1.0, -1.0, -1.0]),  # about x: y, z flip (for -y and -z)
     1: np.diag([-1.0, 1.0, -1.0]),  # about y: x, z flip (for -x)

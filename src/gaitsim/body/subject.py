@@ -8,11 +8,12 @@ from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
-from ..errors import InputError
-from .frustum import FrustumMass, frustum_mass
+from gaitsim.common.errors import InputError
+from gaitsim.body.frustum import FrustumMass, frustum_mass
 
 SEGMENTS = ("upper_trunk", "lower_trunk", "thigh", "shank", "foot")
 CONTACT_POINTS = ("heel_medial", "heel_lateral", "first_metatarsal", "fifth_metatarsal", "toe")
+N_POINTS = 2 * len(CONTACT_POINTS)  # both feet's: the right foot's five, then the left's
 MASS_TOLERANCE = 0.02  # relative: stated mass against the segments' total
 BOUNDS = {"height": (0.5, 2.5), "mass": (10.0, 300.0)}  # m, kg: a person's height and mass
 # Hip joint height (ankle height + shank + thigh) as a fraction of standing height: 0.530 in

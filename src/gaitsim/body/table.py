@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .subject import SEGMENTS, Subject
+from gaitsim.body.subject import SEGMENTS, Subject
 
 LABELS = {"upper_trunk": "Upper trunk", "lower_trunk": "Lower trunk", "thigh": "Thigh",
           "shank": "Shank", "foot": "Foot"}

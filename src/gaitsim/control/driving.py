@@ -8,17 +8,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from ..body.skeleton import REVOLUTE_NAMES
-from ..errors import InputError
-from ..parameters import check, param
+from gaitsim.body.skeleton import REVOLUTE_NAMES
+from gaitsim.common.errors import InputError
+from gaitsim.common.parameters import check, required
 
 
 @dataclass(frozen=True)
 class JointGains:
-    """PD gains of one revolute actuator."""
+    """PD gains of one revolute actuator (each joint's defaults: DrivingTorques)."""
 
-    kappa: float = param(800.0, "N m/rad", 0.0, 1e6, "stiffness towards the pattern angle")
-    nu: float = param(40.0, "N m s/rad", 0.0, 1e5, "damping towards the pattern velocity")
+    kappa: float = required("N m/rad", 0.0, 1e6, "stiffness towards the pattern angle")
+    nu: float = required("N m s/rad", 0.0, 1e5, "damping towards the pattern velocity")
 
     def __post_init__(self):
         check(self)

@@ -37,8 +37,8 @@ from dataclasses import asdict, dataclass
 
 import casadi as ca
 
-from ..body.skeleton import REVOLUTE_NAMES
-from ..parameters import check, param
+from gaitsim.body.skeleton import REVOLUTE_NAMES
+from gaitsim.common.parameters import check, param
 
 _J = {name: i for i, name in enumerate(REVOLUTE_NAMES)}  # index among the 15 revolutes
 

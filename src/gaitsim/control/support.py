@@ -8,11 +8,11 @@ model and pattern are from a walk that balances by itself.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-from ..body.skeleton import ROOT_COORDINATES
-from ..errors import InputError
-from ..parameters import check, param
+from gaitsim.body.skeleton import ROOT_COORDINATES
+from gaitsim.common.errors import InputError
+from gaitsim.common.parameters import check, param
 
 COMPONENTS = ("x", "y", "z", "yaw", "pitch", "roll")
 
@@ -61,6 +61,17 @@ class SupportingWrench:
     def off(cls) -> "SupportingWrench":
         return cls({c: (ForceGains(on=False) if i < 3 else TorqueGains(on=False))
                     for i, c in enumerate(COMPONENTS)})
+
+    def from_outside(self, names, where: str = "support") -> "SupportingWrench":
+        """Exactly the named components act from outside (none: no support at all); one not
+        named that the legs produce (virtual) stays so."""
+        chosen = list(names)
+        for n in chosen:
+            if n not in COMPONENTS:
+                raise InputError(f"unknown component {n!r} (expected {', '.join(COMPONENTS)} "
+                                 "or none)", where=where)
+        return SupportingWrench({c: replace(g, on=c in chosen, virtual=g.virtual and c not in
+                                            chosen) for c, g in self.components.items()})
 
     def psi(self) -> list[float]:
         return [self.components[c].psi for c in COMPONENTS]

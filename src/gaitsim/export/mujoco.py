@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from xml.sax.saxutils import quoteattr
 
-from ..body.biomod import GRAVITY
-from ..body.skeleton import ROOT_COORDINATES, SIDES, TRUNK_REVOLUTE, Revolute, leg_revolutes
-from ..body.subject import CONTACT_POINTS, Subject
+from gaitsim.common.physics import GRAVITY
+from gaitsim.body.skeleton import ROOT_COORDINATES, SIDES, TRUNK_REVOLUTE, Revolute, leg_revolutes
+from gaitsim.body.subject import CONTACT_POINTS, Subject
 
 SPHERE_RADIUS = 0.005  # m, the contact spheres (contact=True)
 FRICTION = 0.45  # sliding friction of the contact spheres and the ground

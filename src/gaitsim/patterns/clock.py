@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns.events import Events
 from gaitsim.patterns.opensim import Kinematics
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from gaitsim.body.skeleton import SIDES
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns.measurements import Table, read_table
 
 CONTACT_THRESHOLD = 20.0  # N: a foot is on the ground while its vertical force exceeds this

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 
 # Time stamps within this fraction of a step (-) of a uniform grid are treated as rounded, e.g.
 # a 600 Hz force record whose stamps were rounded to 4 decimals (dt shows as 0.0016 or 0.0017 s).

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from gaitsim.body.skeleton import COORDINATES, SIDES
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns.measurements import Table
 
 LAB_TO_WORLD = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])

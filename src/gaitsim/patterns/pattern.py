@@ -17,11 +17,12 @@ import numbers
 import re
 from pathlib import Path
 
+import casadi
 import numpy as np
 
 from gaitsim.body.skeleton import COORDINATES
-from gaitsim.atomic import write_text
-from gaitsim.errors import InputError
+from gaitsim.common.atomic import write_text
+from gaitsim.common.errors import InputError
 
 FORMAT = "gaitsim-gait-pattern/1"
 MAX_HARMONICS = 12  # the most a pattern may have: what the compiled right-hand side takes
@@ -61,8 +62,6 @@ def fourier_targets(t, period, coefficients):
 
 def _casadi_targets(t, period, coefficients):
     """fourier_targets with CasADi operations: (21, 1) value and velocity columns."""
-    import casadi
-
     if isinstance(coefficients, np.ndarray):
         coefficients = casadi.DM(coefficients)
     n = casadi.DM(np.arange(1, _harmonics(coefficients.shape[1]) + 1))

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gaitsim.errors import InputError
+from gaitsim.common.errors import InputError
 from gaitsim.patterns.clock import Clock, clock_from_events
 from gaitsim.patterns.events import Events, events_from_forces, events_from_kinematics
 from gaitsim.patterns.fit import DEFAULT_HARMONICS, fit_coefficients, residuals

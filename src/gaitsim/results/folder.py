@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_text
-from ..body.skeleton import COORDINATES, REVOLUTE_NAMES, ROOT_COORDINATES
-from ..control.support import COMPONENTS
-from ..outputs import check_folder, claim_folder
-from .result import FEET, POINT_NAMES, Result
+from gaitsim.common.atomic import write_png, write_text
+from gaitsim.body.skeleton import COORDINATES, REVOLUTE_NAMES, ROOT_COORDINATES
+from gaitsim.control.support import COMPONENTS
+from gaitsim.common.outputs import check_folder, claim_folder
+from gaitsim.simulate.result import FEET, POINT_NAMES, Result
 
 FLOAT = "%.12g"
 SUMMARY = "summary.json"
@@ -101,14 +101,12 @@ class ResultsFolder:
     def finish(self, run: dict, extra: dict | None = None, figures: dict | None = None) -> Path:
         """Close the tables, write the .mot files, the figures (name -> matplotlib Figure) and
         the summary with the run's status (``run``: status, message, solver_stats)."""
-        from ..viz.plots import save
-
         for handle in self.files.values():
             handle.close()
         _coordinates_mot(self.path, self.samples)
         _grf_mot(self.path, self.samples)
         for name, fig in (figures or {}).items():
-            save(fig, self.path / name)
+            write_png(fig, self.path / name)
         self._write_summary({"status": run["status"], "message": run["message"],
                              "solver_stats": run["solver_stats"], **(extra or {})})
         return self.path

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from .result import Result
+from gaitsim.simulate.result import Result
 
 
 class Window:

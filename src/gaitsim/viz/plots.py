@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..results.result import Result
+from gaitsim.body.skeleton import index
+from gaitsim.simulate.result import Result
 
 FOOT_LABEL = {"r": "right foot", "l": "left foot"}
 
@@ -33,8 +32,6 @@ def grf_figure(result: Result, body_weight: float) -> Figure:
 
 def hip_flexion_figure(result: Result) -> Figure:
     """Right hip flexion simulated against the gait pattern (the paper's Fig. 8b)."""
-    from ..body.skeleton import index
-
     j = index("hip_flexion_r")
     fig = Figure(figsize=(8, 4), layout="constrained")
     ax = fig.add_subplot()
@@ -46,12 +43,3 @@ def hip_flexion_figure(result: Result) -> Figure:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return fig
-
-
-def save(fig: Figure, path: Path) -> None:
-    """PNG with fixed metadata, so the same figure gives the same bytes."""
-    fig.savefig(path, dpi=100, metadata={"Software": None})
-
-
-def peak(values: np.ndarray) -> float:
-    return float(np.nanmax(np.abs(values))) if values.size else 0.0

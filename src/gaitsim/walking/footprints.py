@@ -7,8 +7,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from .body.skeleton import N_Q
-from .dynamics import N_POINTS, Model
+from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import N_POINTS
+from gaitsim.dynamics import Model
 
 HALF = N_POINTS // 2  # the right foot's points come first, then the left's
 

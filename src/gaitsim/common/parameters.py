@@ -10,12 +10,17 @@ import math
 from dataclasses import field, fields
 from typing import Any
 
-from .errors import InputError
+from gaitsim.common.errors import InputError
 
 
 def param(default: float, unit: str, low: float, high: float, doc: str) -> Any:
     """A dataclass field with its unit, closed bounds [low, high] and meaning."""
     return field(default=default, metadata={"unit": unit, "bounds": (low, high), "doc": doc})
+
+
+def required(unit: str, low: float, high: float, doc: str) -> Any:
+    """A dataclass field like :func:`param` whose value must be given (no default)."""
+    return field(metadata={"unit": unit, "bounds": (low, high), "doc": doc})
 
 
 def check(group: Any, prefix: str = "") -> Any:

@@ -25,11 +25,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .body.biomod import GRAVITY
-from .body.skeleton import N_Q, index
-from .dynamics import N_POINTS, Model
-from .footprints import contact_heights, feet_down, heights_along
-from .patterns.pattern import GaitPattern, derivative, fourier_targets
+from gaitsim.common.physics import GRAVITY
+from gaitsim.body.skeleton import N_Q, index
+from gaitsim.body.subject import N_POINTS
+from gaitsim.dynamics import Model
+from gaitsim.walking.footprints import contact_heights, feet_down, heights_along
+from gaitsim.patterns.pattern import GaitPattern, derivative, fourier_targets
 
 HARMONICS = (1, 3, 5, 7)  # odd: lateral position changes sign every step (patterns/symmetry.py)
 REGULARISATION = 0.3   # weight of the sway added [m] against the COP misfit [m]

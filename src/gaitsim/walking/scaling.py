@@ -18,19 +18,16 @@ contact law (a property of foot and shoe) are not scaled.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
-from .driving import DrivingTorques, JointGains
-from .support import COMPONENTS, SupportingWrench
-
-if TYPE_CHECKING:
-    from ..body.subject import Subject
-    from ..simulate import ModelParameters
+from gaitsim.body.subject import Subject, load_subject
+from gaitsim.control.driving import DrivingTorques, JointGains
+from gaitsim.control.support import COMPONENTS, SupportingWrench
+from gaitsim.dynamics import ModelParameters
 
 TRANSLATIONS = COMPONENTS[:3]
 
 
-def factors(subject: "Subject", reference: "Subject") -> dict[str, float]:
+def factors(subject: Subject, reference: Subject) -> dict[str, float]:
     """The four scale factors of the module docstring for subject against reference."""
     m = subject.segment_mass / reference.segment_mass
     length = subject.height / reference.height
@@ -38,14 +35,11 @@ def factors(subject: "Subject", reference: "Subject") -> dict[str, float]:
             "translational_stiffness": m / length, "translational_damping": m / length ** 0.5}
 
 
-def for_body(params: "ModelParameters", subject: "Subject",
-             reference: "Subject | None" = None) -> "ModelParameters":
+def for_body(params: ModelParameters, subject: Subject,
+             reference: Subject | None = None) -> ModelParameters:
     """params with the driving torques' and supporting wrench's gains scaled from the
     reference subject (default: the shipped average male) to subject."""
-    if reference is None:
-        from ..body.subject import load_subject
-
-        reference = load_subject()
+    reference = load_subject() if reference is None else reference
     f = factors(subject, reference)
     return replace(params, driving=_driving(params.driving, f),
                    support=_support(params.support, f))

@@ -16,8 +16,8 @@ import tempfile
 from pathlib import Path
 from typing import Callable, Iterable
 
-from .atomic import write_text
-from .errors import InputError
+from gaitsim.common.atomic import write_text
+from gaitsim.common.errors import InputError
 
 MARKER = ".gaitsim"
 FORMAT = "gaitsim-output-folder/1"

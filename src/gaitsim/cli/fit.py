@@ -11,10 +11,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from gaitsim.errors import InputError
-from gaitsim.outputs import check_file, check_folder, claim_folder, json_format
+from gaitsim.common.atomic import write_png
+from gaitsim.common.errors import InputError
+from gaitsim.common.outputs import check_file, check_folder, claim_folder, json_format
+from gaitsim.patterns import report
 from gaitsim.patterns.fit import DEFAULT_HARMONICS
 from gaitsim.patterns.pattern import FORMAT
+from gaitsim.patterns.trial import fit_trial
+from gaitsim.viz import residuals
 
 RESIDUALS_CSV = "pattern_residuals.csv"
 RESIDUALS_PNG = "pattern_residuals.png"
@@ -44,14 +48,11 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Fit, write and report; 0 on success, 2 on bad input (with nothing written)."""
-    from gaitsim.patterns import report  # matplotlib and scipy only when fitting
-    from gaitsim.patterns.trial import fit_trial
-
     try:
         out, folder = _outputs(args)
         trial = fit_trial(args.motion, args.grf, args.harmonics, args.belt_speed)
         rows = report.residual_table(trial.pattern.residuals)
-        fig = report.figure(trial) if folder is not None else None
+        fig = residuals.figure(trial) if folder is not None else None
     except InputError as exc:
         print(f"gaitsim fit: error: {exc}", file=sys.stderr)
         return 2
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if fig is not None:
         claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG), "--report-dir")
         report.write_csv(rows, folder / RESIDUALS_CSV)
-        fig.savefig(folder / RESIDUALS_PNG, dpi=100)
+        write_png(fig, folder / RESIDUALS_PNG)
     belt = trial.pattern.provenance["belt_speed"]
     print(f"stride {trial.pattern.period:.4f} s, {trial.clock.strides:g} strides fitted, "
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "

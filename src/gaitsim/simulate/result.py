@@ -8,8 +8,8 @@ from importlib import metadata
 
 import numpy as np
 
-from ..body.skeleton import N_Q
-from ..body.subject import CONTACT_POINTS
+from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import CONTACT_POINTS
 
 COP_MIN_FORCE = 10.0  # N: below this vertical force a foot has no centre of pressure
 FEET = ("r", "l")

@@ -6,12 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .body.biomod import GRAVITY
-from .body.skeleton import N_Q, index
-from .body.subject import Subject
-from .contact import ContactParameters
-from .dynamics import N_POINTS
-from .simulate import ModelParameters
+from gaitsim.common.physics import GRAVITY
+from gaitsim.body.skeleton import N_Q, index
+from gaitsim.body.subject import Subject
+from gaitsim.contact import ContactParameters
+from gaitsim.body.subject import N_POINTS
+from gaitsim.dynamics import ModelParameters
 
 
 @dataclass(frozen=True)

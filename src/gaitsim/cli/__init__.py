@@ -1,0 +1,34 @@
+"""The ``gaitsim`` command line: thin wrappers around the library."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from gaitsim.cli import fit, run, tools
+from gaitsim.common import interrupts
+from gaitsim.common.errors import InputError
+
+EXIT_BAD_INPUT = 2
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(prog="gaitsim", description=__doc__.splitlines()[0])
+    sub = top.add_subparsers(dest="command", required=True)
+    run.add_parsers(sub)
+    fit.add_parser(sub)
+    tools.add_parsers(sub)
+    return top
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    with interrupts.catching():
+        try:
+            return args.func(args)
+        except InputError as err:
+            print(f"gaitsim: error: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except interrupts.Interrupted as stop:
+            print(f"gaitsim: interrupted by {stop}", file=sys.stderr)
+            return stop.exit_status

@@ -1,0 +1,7 @@
+"""python -m gaitsim.cli: the same as the gaitsim command."""
+
+import sys
+
+from gaitsim.cli import main
+
+sys.exit(main())

@@ -1,0 +1,71 @@
+"""Options shared by the commands, checked with the option's name in every message."""
+
+from __future__ import annotations
+
+import math
+
+from gaitsim.body.subject import BOUNDS, Subject, load_subject, scale_subject
+from gaitsim.common.errors import InputError
+from gaitsim.control.support import COMPONENTS
+from gaitsim.simulate import IntegratorSettings
+
+
+def add_body(command) -> None:
+    (low_h, high_h), (low_m, high_m) = BOUNDS["height"], BOUNDS["mass"]
+    command.add_argument("--height", type=float, help=f"scale the subject to this height [m] "
+                         f"({low_h:g}-{high_h:g}): lengths in proportion")
+    command.add_argument("--mass", type=float, help=f"scale the subject to this mass [kg] "
+                         f"({low_m:g}-{high_m:g}): diameters so that the segments weigh it")
+
+
+def add_integrator(command) -> None:
+    d = IntegratorSettings()
+    command.add_argument("--rtol", type=float, default=d.rtol,
+                         help=f"relative tolerance ({d.rtol:g})")
+    command.add_argument("--atol", type=float, default=d.atol,
+                         help=f"absolute tolerance ({d.atol:g})")
+    command.add_argument("--max-step", type=float, default=d.max_step,
+                         help=f"largest step [s] ({d.max_step:g})")
+    command.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def subject(args) -> Subject:
+    """The subject TOML (default: the average male), scaled to --height and --mass if given."""
+    person = load_subject(args.subject)
+    asked = {name: getattr(args, name) for name in BOUNDS}
+    for name, value in asked.items():
+        low, high = BOUNDS[name]
+        if value is not None and not (math.isfinite(value) and low <= value <= high):
+            raise InputError(f"must be between {low:g} and {high:g}, got {value!r}",
+                             where=f"--{name}")
+    if all(value is None for value in asked.values()):
+        return person
+    return scale_subject(person, person.height if asked["height"] is None else asked["height"],
+                         person.mass if asked["mass"] is None else asked["mass"])
+
+
+def settings(args) -> IntegratorSettings:
+    return IntegratorSettings(rtol=args.rtol, atol=args.atol, max_step=args.max_step)
+
+
+def duration(value: float) -> float:
+    if not (value > 0 and math.isfinite(value)):
+        raise InputError(f"must be a positive number of seconds, got {value!r}",
+                         where="--duration")
+    return value
+
+
+def support(text: str | None) -> list[str] | None:
+    """--support "x,y" -> ["x", "y"]; "none" -> []; absent -> None (the walk's own)."""
+    if text is None:
+        return None
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if names == ["none"]:
+        return []
+    if not names:
+        raise InputError("needs component names or 'none'", where="--support")
+    for name in names:
+        if name not in COMPONENTS:
+            raise InputError(f"unknown component {name!r} (expected {', '.join(COMPONENTS)} or "
+                             "none)", where="--support")
+    return names

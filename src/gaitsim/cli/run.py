@@ -1,0 +1,79 @@
+"""`gaitsim walk` and `gaitsim simulate`: a run streamed into a results folder."""
+
+from __future__ import annotations
+
+import sys
+
+from gaitsim.analysis.gait import format_summary
+from gaitsim.body.subject import load_subject
+from gaitsim.cli import options
+from gaitsim.common.physics import GRAVITY
+from gaitsim.dynamics import Model, compile_model
+from gaitsim.results.folder import ResultsFolder
+from gaitsim.results.recording import record
+from gaitsim.simulate import Run
+from gaitsim.viz.plots import grf_figure
+from gaitsim.walk import FIGURES, Walk
+from gaitsim.walking.scenarios import stand
+
+EXIT_FAILED = 1
+
+
+def add_parsers(sub) -> None:
+    walk = sub.add_parser("walk", help="walk on the gait pattern; the main job")
+    walk.add_argument("--subject", help="subject TOML (default: the average male)")
+    options.add_body(walk)
+    walk.add_argument("--pattern", help="gait pattern JSON from `gaitsim fit` (default: shipped)")
+    walk.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (10)")
+    walk.add_argument("--out", help="results folder (default results/walk)")
+    walk.add_argument("--support", help="the supporting components applied from outside, e.g. "
+                      "x,y,z,yaw,pitch,roll, or none (default: none)")
+    walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
+                      "without the trunk sway correction that centres the needed COP")
+    options.add_integrator(walk)
+    walk.set_defaults(func=walk_command)
+
+    sim = sub.add_parser("simulate", help="run a scenario and write a results folder")
+    sim.add_argument("--scenario", choices=["stand"], default="stand",
+                     help="stand: feet on the ground, support on (default)")
+    sim.add_argument("--subject", help="subject TOML (default: the average male)")
+    sim.add_argument("--duration", type=float, default=5.0, help="simulated time [s] (5)")
+    sim.add_argument("--out", help="results folder (default results/SCENARIO)")
+    options.add_integrator(sim)
+    sim.set_defaults(func=simulate_command)
+
+
+def walk_command(args) -> int:
+    settings, duration = options.settings(args), options.duration(args.duration)
+    walk = Walk(options.subject(args), args.pattern, support=options.support(args.support),
+                balance=not args.no_balance)
+    folder = ResultsFolder(args.out or "results/walk", FIGURES, "--out")
+    run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet)
+    print(format_summary(walked))
+    return report("walk", run, folder)
+
+
+def simulate_command(args) -> int:
+    subject = load_subject(args.subject)
+    settings, duration = options.settings(args), options.duration(args.duration)
+    folder = ResultsFolder(args.out or f"results/{args.scenario}", ("grf.png",), "--out")
+    model = Model(subject)
+    x0, params, pattern = stand(subject)
+    run = Run(compile_model(model), x0, params, pattern, settings)
+    weight = subject.segment_mass * GRAVITY
+    record(run, folder, model.biomod, duration, progress=not args.quiet,
+           figures=lambda recent: {"grf.png": grf_figure(recent, weight)})
+    return report(args.scenario, run, folder)
+
+
+def report(name: str, run: Run, folder: ResultsFolder) -> int:
+    """One line on how the run went; the exit status: 0, 1 (failed or fell), 128 + signal."""
+    simulated = folder.t_span[1] - folder.t_span[0]
+    wall = max(run.wall_seconds, 1e-9)
+    print(f"{name}: {run.status}, {simulated:.3f} s simulated in {wall:.2f} s "
+          f"({simulated / wall:.1f}x real time), {run.solver_stats['nsteps']} steps; "
+          f"results in {folder.path}")
+    if run.status == "complete":
+        return 0
+    print(f"gaitsim: {run.message}", file=sys.stderr)
+    return 128 + run.signal if run.status == "interrupted" else EXIT_FAILED

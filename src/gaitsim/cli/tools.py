@@ -1,0 +1,124 @@
+"""`gaitsim model`, `gaitsim tune` and `gaitsim validate`."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from gaitsim.analysis.validation import against_plates
+from gaitsim.body.biomod import biomod_text, written_by_gaitsim
+from gaitsim.body.table import table1
+from gaitsim.cli import options
+from gaitsim.common import interrupts
+from gaitsim.common.atomic import write_png, write_text
+from gaitsim.common.errors import InputError
+from gaitsim.common.outputs import check_file, check_folder, json_format, listed, mark
+from gaitsim.common.physics import GRAVITY
+from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.results.reading import walk_forces
+from gaitsim.tune import FORMAT, TuneSettings, tune, write
+from gaitsim.viz.validation import figure
+
+VALIDATION = ("grf_validation.json", "grf_validation.png")
+
+
+def add_parsers(sub) -> None:
+    model = sub.add_parser("model", help="print the Table 1 figures of a subject")
+    model.add_argument("subject", nargs="?", help="subject TOML (default: the average male)")
+    options.add_body(model)
+    model.add_argument("--biomod", help="also write the generated .bioMod here")
+    model.set_defaults(func=model_command)
+
+    tuning = sub.add_parser("tune", help="search stabiliser gains with CMA-ES, in parallel")
+    tuning.add_argument("--subject", help="subject TOML (default: the average male)")
+    tuning.add_argument("--duration", type=float, default=20.0,
+                        help="walk per candidate [s] (20)")
+    tuning.add_argument("--generations", type=int, default=8, help="CMA-ES generations (8)")
+    tuning.add_argument("--popsize", type=int, default=8, help="candidates per generation (8)")
+    tuning.add_argument("--seed", type=int, default=1, help="random seed (1)")
+    tuning.add_argument("--workers", type=int, help="processes (default: one per core)")
+    tuning.add_argument("--scaled", help="scaled subjects each candidate also walks, "
+                        "HEIGHTxMASS in m and kg, comma-separated, or none (default: "
+                        "TuneSettings.subjects, 1.55x50,1.95x95,1.90x110)")
+    tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
+    tuning.set_defaults(func=tune_command)
+
+    val = sub.add_parser("validate", help="compare a walk's vertical GRF with force plates")
+    val.add_argument("results", help="results folder of `gaitsim walk`")
+    val.add_argument("--grf", required=True, help="measured per-foot GRF (.mot/.sto/.csv)")
+    val.add_argument("--mass", type=float, required=True, help="measured subject's mass [kg]")
+    val.add_argument("--skip", type=float, default=2.5,
+                     help="ignore simulated stances starting before this time [s] (2.5)")
+    val.set_defaults(func=validate_command)
+
+
+def model_command(args) -> int:
+    subject = options.subject(args)
+    if args.biomod:
+        check_file(args.biomod, "--biomod", written_by_gaitsim, ".bioMod")
+    print(table1(subject))
+    if args.biomod:
+        write_text(args.biomod, biomod_text(subject))
+        print(f"wrote {args.biomod}")
+    return 0
+
+
+def tune_command(args) -> int:
+    scaled = {} if args.scaled is None else {"subjects": scaled_bodies(args.scaled)}
+    settings = TuneSettings(duration=args.duration, generations=args.generations,
+                            popsize=args.popsize, seed=args.seed, **scaled)
+    if args.workers is not None and not 1 <= args.workers <= 1024:
+        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
+                         where="--workers")
+    check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
+    found = tune(args.subject, settings, args.workers)
+    write(found, args.out)
+    print(f"best cost {found['cost']:.3f}: " + ", ".join(
+        f"{k} {v:.4g}" for k, v in found["gains"].items()))
+    print(f"wrote {args.out} ({found['status']})")
+    stopped = interrupts.requested()
+    return 128 + stopped if stopped else 0
+
+
+def scaled_bodies(text: str) -> tuple:
+    """--scaled "1.60x55,1.95x95" -> ((1.6, 55.0), (1.95, 95.0)); "none" -> ()."""
+    if text.strip() == "none":
+        return ()
+    bodies = []
+    for item in text.split(","):
+        try:
+            height, mass = (float(v) for v in item.split("x"))
+        except ValueError:
+            raise InputError(f"expected HEIGHTxMASS (m, kg) items or none, got {item!r}",
+                             where="--scaled") from None
+        if not all(math.isfinite(v) and v > 0 for v in (height, mass)):
+            raise InputError(f"height and mass must be positive, got {item!r}", where="--scaled")
+        bodies.append((height, mass))
+    return tuple(bodies)
+
+
+def validate_command(args) -> int:
+    folder = Path(args.results)
+    if not (args.mass > 0 and math.isfinite(args.mass)):
+        raise InputError(f"must be a positive mass in kg, got {args.mass!r}", where="--mass")
+    if listed(folder) is None:
+        raise InputError("not a results folder of gaitsim (no .gaitsim marker)", file=folder)
+    check_folder(folder, "results")
+    time, fz, subject = walk_forces(folder)
+    result = against_plates(time, fz, read_force_plates(args.grf),
+                            subject.segment_mass * GRAVITY, args.mass * GRAVITY, args.skip)
+    for foot, c in result.items():
+        if c:
+            print(f"{foot}: max difference {c['max_difference_percent_of_max']:.1f} % of the "
+                  f"measured maximum, RMSE {c['rmse_percent_bw']:.1f} % BW, r = "
+                  f"{c['pearson_r']:.3f} ({c['stances_simulated']} simulated, "
+                  f"{c['stances_measured']} measured stances)")
+        else:
+            print(f"{foot}: no complete stance to compare")
+    mark(folder, VALIDATION)
+    write_text(folder / VALIDATION[0], json.dumps(
+        {"grf": str(args.grf), "mass_kg": args.mass, "skip_s": args.skip, "feet": result},
+        indent=1, sort_keys=True) + "\n")
+    write_png(figure(result), folder / VALIDATION[1])
+    return 0

@@ -1,0 +1,215 @@
+"""Generated C for the right-hand side, its Newton Jacobian and the outputs, compiled with the
+system's C compiler and cached on disk, checked by a digest before every load."""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from gaitsim import __version__
+from gaitsim.common.errors import InputError
+from gaitsim.dynamics.equations import Model
+from gaitsim.dynamics.layout import LAYOUT, OUTPUTS
+from gaitsim.dynamics.newton import dae_jacobian
+
+OPT_LEVEL = "-O1"  # gcc: -O0 compiles 3x faster but makes the Jacobian 3.5x slower
+OUTPUT_BATCH = 256  # samples per call of the mapped output function
+# The layers at and below dynamics (the import-linter contract in pyproject.toml keeps the
+# compiled code from depending on anything else).
+COMPILED_FROM = ("common", "body", "contact.py", "control", "patterns", "dynamics")
+
+
+def cache_key(model: Model) -> str:
+    """Changes whenever the compiled code could: the model's text, the parameter layout, the
+    compiler flags, the versions, and every source file of the layers the compiled code is
+    made of (COMPILED_FROM; a new file there counts without being named)."""
+    h = hashlib.sha256()
+    for part in (model.biomod, repr(LAYOUT), OPT_LEVEL, ca.__version__, __version__):
+        h.update(part.encode())
+    root = Path(__file__).parents[1]
+    files = sorted(f for name in COMPILED_FROM for f in
+                   ([root / name] if name.endswith(".py") else (root / name).rglob("*.py")))
+    for f in files:
+        h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()[:20]
+
+
+def cache_dir() -> Path:
+    """Where compiled libraries live: $GAITSIM_CACHE or ~/.cache/gaitsim."""
+    return Path(os.environ.get("GAITSIM_CACHE", Path.home() / ".cache" / "gaitsim"))
+
+
+def find_compiler() -> str | None:
+    """The C compiler to use: $CC, gcc or cc, whichever exists first."""
+    for name in (os.environ.get("CC"), "gcc", "cc"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+@dataclass
+class CompiledModel:
+    """The RHS with its Newton Jacobian and the output function, compiled or interpreted."""
+
+    model: Model
+    dae: ca.Function
+    outputs: ca.Function
+    compiled: bool
+    build_seconds: float  # 0 when loaded from the cache
+    library: Path | None = None  # the shared library, when compiled
+    integrators: dict = field(default_factory=dict, repr=False)  # built once per grid/settings
+
+    @cached_property
+    def outputs_batch(self) -> ca.Function:
+        """``outputs`` over OUTPUT_BATCH samples at once, p shared (given once)."""
+        return self.outputs.map("outputs_batch", "serial", OUTPUT_BATCH, [2], [])
+
+    @cached_property
+    def _outputs_buffer(self):
+        """``outputs_batch`` bound to preallocated arrays (t, x, p, result): evaluating it needs
+        no conversion between numpy and CasADi's matrices, which cost twice the evaluation."""
+        f = self.outputs_batch
+        arrays = [np.zeros(f.nnz_in(i)) for i in range(f.n_in())] + [np.zeros(f.nnz_out(0))]
+        buffer, evaluate = f.buffer()
+        for i in range(f.n_in()):
+            buffer.set_arg(i, memoryview(arrays[i]))
+        buffer.set_res(0, memoryview(arrays[-1]))
+        return buffer, evaluate, arrays
+
+    def evaluate_outputs(self, t: np.ndarray, x: np.ndarray, p: np.ndarray) -> dict:
+        """Every output at samples t (n,) and states x (n, 42), by name, samples first."""
+        n = len(t)
+        pad = (-n) % OUTPUT_BATCH
+        t = np.concatenate([t, np.repeat(t[-1:], pad)])
+        x = np.vstack([x, np.repeat(x[-1:], pad, axis=0)])
+        _, evaluate, (t_in, x_in, p_in, result) = self._outputs_buffer
+        p_in[:] = p
+        batches = []
+        for i in range(0, n + pad, OUTPUT_BATCH):  # CasADi's column-major: sample after sample
+            t_in[:] = t[i:i + OUTPUT_BATCH]
+            x_in[:] = x[i:i + OUTPUT_BATCH].ravel()
+            evaluate()
+            batches.append(result.reshape(OUTPUT_BATCH, -1).copy())
+        stacked = np.vstack(batches)[:n]
+        out, start = {}, 0
+        for name, shape in OUTPUTS:
+            size = int(np.prod(shape))
+            block = stacked[:, start:start + size]
+            out[name] = block.reshape((n, *shape[::-1]))  # a 3 x 10 output: (n, 10 points, 3)
+            start += size
+        return out
+
+    def jacobian(self) -> ca.Function:
+        """The Newton Jacobian that CVODES uses (``jac_dae``)."""
+        if self.library is None:
+            return dae_jacobian(self.model, self.dae)
+        return ca.external("jac_dae", str(self.library))
+
+
+def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
+    """Load the compiled library from the cache, building it first if needed (process-safe).
+
+    A library is loaded only when its SHA-256 digest, written beside it after the build,
+    matches: a truncated or damaged library (a full disk, a killed copy) is rebuilt, never
+    loaded, since loading a damaged shared library can crash the process."""
+    cc = find_compiler()
+    if cc is None:
+        print("gaitsim: no C compiler found ($CC, gcc, cc); using CasADi's interpreter, "
+              "about 15x slower", file=log)
+        return CompiledModel(model, model.dae_function(), model.output_function(), False, 0.0)
+    folder = _cache_folder()
+    lib = folder / f"gaitsim_{cache_key(model)}.so"
+    start = time.perf_counter()
+    built = 0.0
+    with open(folder / f"{lib.stem}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # one builder at a time; the others then load its result
+        if not _intact(lib):
+            print(f"gaitsim: compiling the model (once per subject) into {lib}", file=log)
+            _build(model, cc, lib)
+            built = time.perf_counter() - start
+    return CompiledModel(model, ca.external("dae", str(lib)), ca.external("outputs", str(lib)),
+                         True, built, lib)
+
+
+def _cache_folder() -> Path:
+    """The cache folder, made if needed; a path that cannot be one is bad input."""
+    folder = cache_dir()
+    where = "$GAITSIM_CACHE" if "GAITSIM_CACHE" in os.environ else "cache folder"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError(f"cannot be made a folder for compiled models ({err.strerror})",
+                         file=folder, where=where) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError("cannot be written", file=folder, where=where)
+    return folder
+
+
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _intact(lib: Path) -> bool:
+    """Whether lib exists and matches the digest recorded when it was built."""
+    record = lib.with_suffix(".sha256")
+    try:
+        return lib.is_file() and record.read_text().strip() == _digest(lib)
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def _build(model: Model, cc: str, lib: Path) -> None:
+    """Generate C (the RHS with the outputs, and apart the Newton Jacobian), compile the two
+    files in parallel on two cores, link them and move the library into place."""
+    dae = model.dae_function()
+    units = {"gaitsim_rhs": [dae, model.output_function()],
+             "gaitsim_jac": [dae_jacobian(model, dae)]}
+    with tempfile.TemporaryDirectory(dir=lib.parent) as tmp:
+        jobs, objects = [], []
+        for name, functions in units.items():
+            gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+            for f in functions:
+                gen.add(f)
+            gen.generate(tmp + os.sep)
+            objects.append(str(Path(tmp) / f"{name}.o"))
+            cmd = [cc, "-c", "-fPIC", OPT_LEVEL, "-o", objects[-1], str(Path(tmp) / f"{name}.c")]
+            jobs.append((cmd, subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)))
+        for cmd, job in jobs:
+            stderr = job.communicate()[1]
+            _check_compiler(cmd, job.returncode, stderr)
+        out = Path(tmp) / lib.name
+        cmd = [cc, "-shared", "-o", str(out), *objects, "-lm"]
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        _check_compiler(cmd, done.returncode, done.stderr)
+        install(out, lib)
+
+
+def install(built: Path, lib: Path) -> None:
+    """Move a built library into the cache, its digest beside it (written last: a library
+    without a matching digest is never loaded)."""
+    record = built.with_suffix(".sha256")
+    record.write_text(_digest(built) + "\n")
+    lib.unlink(missing_ok=True)  # a process that still maps the old file keeps its copy
+    os.replace(built, lib)
+    os.replace(record, lib.with_suffix(".sha256"))
+
+
+def _check_compiler(cmd: list[str], status: int, stderr: str) -> None:
+    if status != 0:
+        raise RuntimeError(f"compiling the model failed: {' '.join(cmd)}\n{stderr[-2000:]}")

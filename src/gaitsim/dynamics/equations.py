@@ -1,0 +1,187 @@
+"""The equations of motion as one CasADi expression: x' = f(t, x, p) with x = (q, qdot).
+
+It holds everything: rigid-body dynamics (biorbd-casadi), the ten contact forces, the driving
+torques, the supporting wrench, and the gait-pattern targets as Fourier series of t, with
+every constant an entry of p (layout.py).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from functools import cached_property
+from pathlib import Path
+
+import biorbd_casadi as biorbd
+import casadi as ca
+
+from gaitsim.body.biomod import biomod_text, marker_names
+from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import N_POINTS, Subject
+from gaitsim.contact import point_force
+from gaitsim.control.driving import driving_torque
+from gaitsim.control.phases import support_weight
+from gaitsim.control.stabilisers import target_offsets
+from gaitsim.control.support import supporting_wrench
+from gaitsim.control.virtual import cartesian_moment, leg_shares
+from gaitsim.dynamics.layout import FEET, LAYOUT, N_HARMONICS_MAX, N_LANDMARKS, OUTPUTS
+from gaitsim.patterns.pattern import fourier_targets
+
+
+class Model:
+    """A subject's multibody model and its symbolic pieces."""
+
+    def __init__(self, subject: Subject):
+        self.subject = subject
+        self.biomod = biomod_text(subject)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "model.bioMod"
+            path.write_text(self.biomod)
+            self.biorbd = biorbd.Model(str(path))
+        assert self.biorbd.nbQ() == N_Q and self.biorbd.nbMarkers() == N_POINTS + N_LANDMARKS
+        self.marker_names = marker_names()
+
+    def contact_kinematics(self, q, qdot):
+        """Positions (3 x 10), velocities (3 x 10) and Jacobians of the contact points, and
+        the positions of the landmarks (3 x 3)."""
+        jac = [j.to_mx() for j in self.biorbd.markersJacobian(q)][:N_POINTS]
+        markers = [m.to_mx() for m in self.biorbd.markers(q)]
+        pos = ca.horzcat(*markers[:N_POINTS])
+        vel = ca.horzcat(*[j @ qdot for j in jac])
+        return pos, vel, jac, ca.horzcat(*markers[N_POINTS:])
+
+    @cached_property
+    def pair_forces(self) -> ca.Function:
+        """(q, qdot, F, M, anchors, J_anchor_r, J_anchor_l) -> generalized forces (right leg,
+        left leg) of +W on the lower trunk and -W on each foot, both at the hip-centre midpoint
+        P (control/virtual.py); their root components vanish.  anchors: a contact point on each
+        foot (3 x 2) with its Jacobian, taken from the contact kinematics so that the
+        right-hand side computes them once."""
+        q, qdot = ca.MX.sym("q", N_Q), ca.MX.sym("qdot", N_Q)
+        force, moment = ca.MX.sym("F", 3), ca.MX.sym("M", 3)
+        anchors = ca.MX.sym("anchors", 3, 2)
+        jacobians = [ca.MX.sym(f"J_{side}", 3, N_Q) for side in ("r", "l")]
+        names = [self.biorbd.segment(i).name().to_string() for i in range(self.biorbd.nbSegment())]
+        omega = {n: self.biorbd.segmentAngularVelocity(q, qdot, names.index(n)).to_mx()
+                 for n in ("lower_trunk", "foot_r", "foot_l")}
+        out = []
+        for k, side in enumerate(("r", "l")):
+            v_foot = jacobians[k] @ qdot + ca.cross(omega[f"foot_{side}"], q[:3] - anchors[:, k])
+            power = ca.dot(qdot[:3] - v_foot, force) + ca.dot(
+                omega["lower_trunk"] - omega[f"foot_{side}"], moment)
+            out.append(ca.gradient(power, qdot))
+        return ca.Function("pair_forces", [q, qdot, force, moment, anchors, *jacobians], out)
+
+    def anchored_pair_forces(self, q, qdot, force, moment, pos, jac):
+        """pair_forces with the first contact point of each foot as its anchor."""
+        a = (0, N_POINTS // 2)
+        return self.pair_forces(q, qdot, force, moment, pos[:, a], jac[a[0]], jac[a[1]])
+
+    @cached_property
+    def pair_forces_function(self) -> ca.Function:
+        """pair_forces as a function of (q, qdot, F, M) alone, for checks."""
+        q, qdot = ca.MX.sym("q", N_Q), ca.MX.sym("qdot", N_Q)
+        force, moment = ca.MX.sym("F", 3), ca.MX.sym("M", 3)
+        pos, _, jac, _ = self.contact_kinematics(q, qdot)
+        return ca.Function("pair_forces_check", [q, qdot, force, moment],
+                           self.anchored_pair_forces(q, qdot, force, moment, pos, jac))
+
+    def terms(self, t, x, p) -> dict:
+        """Every force of the model at state x: the common core of the RHS and the outputs.
+
+        Time is t0 + t: the integrator runs each chunk from t = 0 with its start in p.
+        """
+        q, qdot = x[:N_Q], x[N_Q:]
+        b = LAYOUT.split(p)
+        target, dtarget = targets(t, b)
+        pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
+        forces = contact_forces(pos, vel, b)
+        weights, feet_y = feet(pos, forces)
+        offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
+                                 b["stabilisers"], feet_y)
+        drive = driving_torque(q[6:], qdot[6:], target[6:] + offsets, dtarget[6:], b["kappa"],
+                               b["nu"])
+        law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
+        support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
+        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
+        tau = ca.vertcat(support, drive + virtual)
+        for i in range(N_POINTS):
+            tau += jac[i].T @ forces[:, i]
+        qddot = self.biorbd.ForwardDynamics(q, qdot, tau).to_mx()
+        return {"qddot": qddot, "positions": pos, "velocities": vel, "forces": forces,
+                "driving": drive, "support": support, "target": target, "landmarks": landmarks,
+                "weights": weights, "virtual": virtual, "wanted": wanted}
+
+    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac):
+        """The legs' joint torques (15) that produce the wanted wrench on the trunk."""
+        share_r, share_l = leg_shares(weights)
+        tau_r, tau_l = self.leg_torques(q, qdot, wanted, pos, jac)
+        return share_r * tau_r + share_l * tau_l
+
+    def leg_torques(self, q, qdot, wanted, pos, jac):
+        """Each leg's joint torques (15) that would produce the wanted wrench W alone."""
+        moment = cartesian_moment(q[3], q[4], wanted[3:])
+        legs = self.anchored_pair_forces(q, qdot, wanted[:3], moment, pos, jac)
+        return [tau[6:] for tau in legs]
+
+    @cached_property
+    def symbols(self):
+        return ca.MX.sym("t"), ca.MX.sym("x", 2 * N_Q), ca.MX.sym("p", LAYOUT.size)
+
+    def dae_function(self) -> ca.Function:
+        """x' = f(t, x, p) with CasADi's DAE signature, expanded to SX for flat C code."""
+        t, x, p = self.symbols
+        ode = ca.vertcat(x[N_Q:], self.terms(t, x, p)["qddot"])
+        empty = ca.MX(0, 1)
+        f = ca.Function("dae", [t, x, ca.MX(0, 1), p, ca.MX(0, 1)], [ode, empty, empty, empty],
+                        ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
+        return f.expand()
+
+    def output_function(self) -> ca.Function:
+        """The quantities results are made of, at one instant, stacked in one column."""
+        t, x, p = self.symbols
+        r = self.terms(t, x, p)
+        return ca.Function("outputs", [t, x, p], [ca.vertcat(*[ca.vec(r[n]) for n, _ in OUTPUTS])],
+                           ["t", "x", "p"], ["outputs"]).expand()
+
+    def energy_function(self) -> ca.Function:
+        """Kinetic and potential energy [J], linear and angular momentum (about the CoM)."""
+        q, qdot = ca.MX.sym("q", N_Q), ca.MX.sym("qdot", N_Q)
+        m = self.biorbd
+        ke = m.KineticEnergy(q, qdot).to_mx()
+        pe = m.PotentialEnergy(q).to_mx()
+        lin = m.mass().to_mx() * m.CoMdot(q, qdot).to_mx()
+        ang = m.angularMomentum(q, qdot).to_mx()
+        return ca.Function("energy", [q, qdot], [ke, pe, lin, ang], ["q", "qdot"],
+                           ["kinetic", "potential", "linear", "angular"])
+
+
+def contact_forces(pos, vel, b: dict):
+    """The ground's force (3 x 10) on each contact point, from the split parameter vector b."""
+    return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],
+                                                      *ca.vertsplit(b["contact"]))
+                        for i in range(N_POINTS)])
+
+
+def targets(t, b: dict):
+    """The pattern's targets and their rates (21 each) at time t0 + t."""
+    coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
+    return fourier_targets(b["t0"] + t, b["period"], coefficients)
+
+
+def foot_fz(forces):
+    """Each foot's vertical contact force [N] (right, left)."""
+    return ca.vertcat(*[ca.sum2(forces[2, s]) for s in FEET])
+
+
+def weights_of(foot_fz):
+    """Support weights (right, left) from the feet's vertical forces."""
+    return ca.vertcat(*[support_weight(f) for f in ca.vertsplit(foot_fz)])
+
+
+def feet(pos, forces):
+    """Support weight (right, left) from each foot's vertical force, and each foot's mean
+    lateral position [m]."""
+    weights = weights_of(foot_fz(forces))
+    feet_y = ca.vertcat(*[ca.sum2(pos[1, s]) for s in FEET]) / (N_POINTS // 2)
+    return weights, feet_y
+

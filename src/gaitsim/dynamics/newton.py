@@ -1,0 +1,97 @@
+"""The Newton Jacobian CVODES uses: d f / d x with the stiff forces exact, the inertia frozen."""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import N_POINTS
+from gaitsim.contact import point_force
+from gaitsim.control.support import supporting_wrench
+from gaitsim.control.virtual import leg_shares
+from gaitsim.dynamics.equations import Model, contact_forces, foot_fz, targets, weights_of
+from gaitsim.dynamics.layout import LAYOUT
+
+
+def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
+    """The Newton Jacobian CVODES uses, in CasADi's ``jac_dae`` signature: d ode/dx with
+    the stiff forces exact and the inertia frozen,
+
+        d qddot/dq    ~ M^-1 (sum_i J_i^T dF_i/dp J_i - K),
+        d qddot/dqdot ~ M^-1 (sum_i J_i^T dF_i/dv J_i - D),
+
+    F_i the contact law at point i (position p, velocity v, Jacobian J_i), K and D the
+    stiffness and damping of the driving torques, of the supporting wrench where it is on,
+    and of the virtual support: its gains through the legs' map from wrench to torques (the
+    map held fixed), and its hand-over between the legs, which follows the feet's contact
+    forces (without it Newton failed on a third of the start's steps, docs/model.md).
+    CVODES needs the Jacobian only for its Newton iterations; the error test on f sets the
+    accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
+    stabilisers' dependence on the state, the friction's on q through the points'
+    velocities) changes results only within the tolerance, and halves the compile time
+    against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero:
+    gaitsim never asks for sensitivities.
+    """
+    t, x, p = model.symbols
+    parts = ca.Function("parts", [t, x, p], _newton_parts(model, t, x, p)).expand()
+    ts, xs, zs, ps, us = dae.sx_in()
+    inverse_mass, stiffness, damping = parts(ts, xs, ps)
+    zero, one = ca.SX.zeros(N_Q, N_Q), ca.SX.eye(N_Q)
+    jx = ca.vertcat(ca.horzcat(zero, one),
+                    ca.horzcat(inverse_mass @ stiffness, inverse_mass @ damping))
+    outs = [ca.SX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
+    blocks, names = [], []
+    for i, oname in enumerate(dae.name_out()):
+        for var, vname in zip((ts, xs, zs, ps, us), dae.name_in()):
+            shape = (dae.size1_out(i), var.numel())
+            blocks.append(jx if (i, vname) == (0, "x") else ca.SX(ca.Sparsity(*shape)))
+            names.append(f"jac_{oname}_{vname}")
+    return ca.Function("jac_dae", [ts, xs, zs, ps, us, *outs], blocks,
+                       [*dae.name_in(), *(f"out_{n}" for n in dae.name_out())], names)
+
+
+def _newton_parts(model: Model, t, x, p):
+    """M^-1 (biorbd's recursive algorithm: a product is cheaper in C than a symbolic solve
+    with M), and the stiff forces' slopes with respect to q and qdot (N_Q x N_Q)."""
+    q, qdot = x[:N_Q], x[N_Q:]
+    b = LAYOUT.split(p)
+    pos, vel, jac, _ = model.contact_kinematics(q, qdot)
+    d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
+    force = b["contact_on"] * point_force(d, v, *ca.vertsplit(b["contact"]))
+    slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
+    stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"]))
+    damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"]))
+    fz_by_q, fz_by_qdot = [ca.MX(1, N_Q), ca.MX(1, N_Q)], [ca.MX(1, N_Q), ca.MX(1, N_Q)]
+    for i in range(N_POINTS):
+        by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
+        stiffness += jac[i].T @ by_position @ jac[i]
+        damping += jac[i].T @ by_velocity @ jac[i]
+        foot = i // (N_POINTS // 2)
+        fz_by_q[foot] += by_position[2, :] @ jac[i]
+        fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
+    fz_feet = foot_fz(contact_forces(pos, vel, b))
+    maps = _leg_maps(model, q, qdot, pos, jac)
+    shares = leg_shares(weights_of(fz_feet))
+    joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1])
+    stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
+    damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
+    # The hand-over: d(virtual torques)/d(shares) d(shares)/d(foot forces) dFz/dx.
+    target, dtarget = targets(t, b)
+    wanted = b["virtual_on"] * supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6],
+                                                 b["psi"], b["eta"], 1.0)
+    fz = ca.MX.sym("fz", 2)
+    by_force = ca.Function("by_force", [fz], [ca.jacobian(
+        ca.vertcat(*leg_shares(weights_of(fz))), fz)])
+    handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(fz_feet)
+    stiffness[6:, :] += handover @ ca.vertcat(*fz_by_q)
+    damping[6:, :] += handover @ ca.vertcat(*fz_by_qdot)
+    return [model.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
+
+
+def _leg_maps(model: Model, q, qdot, pos, jac):
+    """Each leg's joint torques (15 x 6) per unit of the wanted wrench W on the trunk: the
+    virtual torques are linear in W, so this is their Jacobian at W = 0."""
+    wanted = ca.MX.sym("W", 6)
+    return [ca.substitute(ca.jacobian(tau, wanted), wanted, ca.DM.zeros(6))
+            for tau in model.leg_torques(q, qdot, wanted, pos, jac)]
+

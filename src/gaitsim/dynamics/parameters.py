@@ -1,0 +1,53 @@
+"""Everything of a run that enters p (contact law, driving torques, supporting wrench,
+stabilisers), and its packing into the vector the compiled function takes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from gaitsim.body.skeleton import N_Q
+from gaitsim.contact import ContactParameters
+from gaitsim.control.driving import DrivingTorques
+from gaitsim.control.stabilisers import Stabilisers
+from gaitsim.control.support import SupportingWrench
+from gaitsim.dynamics.layout import LAYOUT, N_HARMONICS_MAX
+
+
+class Pattern(Protocol):
+    """What the integrator needs of a gait pattern: rows [c0, v, a_1..a_N, b_1..b_N]."""
+
+    period: float
+    coefficients: np.ndarray
+
+
+@dataclass(frozen=True)
+class ModelParameters:
+    """Everything of a run that enters p: contact law, driving torques, supporting wrench."""
+
+    contact: ContactParameters = field(default_factory=ContactParameters)
+    driving: DrivingTorques = field(default_factory=DrivingTorques)
+    support: SupportingWrench = field(default_factory=SupportingWrench)
+    stabilisers: Stabilisers = field(default_factory=Stabilisers)
+    contact_on: bool = True
+
+
+def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0) -> np.ndarray:
+    """The parameter vector p of the compiled right-hand side."""
+    coefficients = np.asarray(pattern.coefficients, dtype=float)
+    n = (coefficients.shape[1] - 2) // 2
+    if coefficients.shape != (N_Q, 2 + 2 * n) or n > N_HARMONICS_MAX:
+        raise ValueError(f"pattern coefficients must be ({N_Q}, 2 + 2N), N <= {N_HARMONICS_MAX}")
+    padded = np.zeros((N_Q, 2 + 2 * N_HARMONICS_MAX))
+    padded[:, :2 + n] = coefficients[:, :2 + n]
+    padded[:, 2 + N_HARMONICS_MAX:2 + N_HARMONICS_MAX + n] = coefficients[:, 2 + n:]
+    return LAYOUT.pack(
+        contact=params.contact.as_list(), contact_on=float(params.contact_on),
+        kappa=params.driving.kappa(), nu=params.driving.nu(), psi=params.support.psi(),
+        eta=params.support.eta(), support_on=params.support.switches(),
+        virtual_on=params.support.virtual_switches(),
+        stabilisers=params.stabilisers.as_list(), t0=t0,
+        period=pattern.period, pattern=padded.ravel())
+

@@ -1,0 +1,111 @@
+"""One chunk integrated by SUNDIALS CVODES (variable-order BDF), and its failures in words.
+
+Newton systems are solved by LAPACK's dense LU: the 42 x 42 matrix is half dense (the
+Jacobian's lower blocks are full); on the default walk it is 1.3-1.5x faster than CSparse.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import sys
+import tempfile
+from contextlib import contextmanager, redirect_stderr
+
+import casadi as ca
+import numpy as np
+
+from gaitsim.dynamics import LAYOUT, CompiledModel
+from gaitsim.simulate.settings import IntegratorSettings
+
+LINEAR_SOLVER = "lapacklu"
+STAT_KEYS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
+             "n_call_jacF")
+
+
+def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: IntegratorSettings):
+    """A CVODES integrator over ``samples`` steps of dt from t = 0, built once and reused."""
+    key = (samples, dt, settings.rtol, settings.atol, settings.max_step, settings.max_steps)
+    if key not in compiled.integrators:
+        per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
+        opts = {"reltol": settings.rtol, "abstol": settings.atol,
+                "max_step_size": settings.max_step, "max_num_steps": per_sample,
+                "linear_solver": LINEAR_SOLVER}
+        grid = dt * np.arange(1, samples + 1)
+        compiled.integrators[key] = ca.integrator("cvodes", "cvodes", compiled.dae, 0.0, grid, opts)
+    return compiled.integrators[key]
+
+
+FLAGS = {
+    "CV_TOO_MUCH_WORK": "more than max_steps steps per millisecond; the contacts chatter, as "
+                        "when the model falls",
+    "CV_TOO_MUCH_ACC": "the tolerances cannot be met",
+    "CV_ERR_FAILURE": "the error test failed repeatedly (the step became too small)",
+    "CV_CONV_FAILURE": "the Newton iteration failed to converge repeatedly",
+    "CV_LSETUP_FAIL": "the linear solver setup failed",
+    "CV_LSOLVE_FAIL": "the linear solver failed",
+    "CV_RHSFUNC_FAIL": "the right-hand side failed (NaN or infinity)",
+}
+
+
+@contextmanager
+def _solver_messages():
+    """Collect what the solver reports (CVODES gives the failure time there).
+
+    CasADi's Python build sends the C++ messages to ``sys.stderr``; anything printed by C code
+    directly goes to file descriptor 2; both are caught.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    text: list[str] = []
+    with tempfile.TemporaryFile(mode="w+b") as capture, io.StringIO() as python_side:
+        os.dup2(capture.fileno(), 2)
+        try:
+            with redirect_stderr(python_side):
+                yield text
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            capture.seek(0)
+            text.append(python_side.getvalue() + capture.read().decode(errors="replace"))
+
+
+def _failure(err: Exception, solver_text: str, t0: float, kept: float) -> str:
+    """Where and why CVODES stopped, in its own flag names and in words."""
+    flags = list(dict.fromkeys(re.findall(r"CV_[A-Z_]+", str(err))))
+    why = "; ".join(f"{f}: {FLAGS.get(f, 'see the SUNDIALS CVODES documentation')}"
+                    for f in flags) or str(err).strip().splitlines()[-1]
+    at = re.findall(r"t = ([-+0-9.eE]+)", solver_text)
+    where = f"t = {t0 + float(at[-1]):.6f} s" if at else f"some t after {t0:.6f} s"
+    return f"solver failed at {where} ({why}); results kept up to t = {kept:.6f} s"
+
+
+def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
+                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
+    """States at a chunk's samples (samples x n), the solver's counters, and "" or, when
+    CVODES fails, why: then the samples before the failure are integrated again and kept."""
+    integrator = _integrator(compiled, samples, dt, settings)
+    error = None
+    with _solver_messages() as said:
+        try:
+            x = np.array(integrator(x0=x0, p=p)["xf"]).T
+        except RuntimeError as err:
+            error = err
+    stats = {key: int(integrator.stats().get(key, 0)) for key in STAT_KEYS}
+    if error is None:
+        if said[0].strip():
+            print(said[0].strip(), file=sys.stderr)
+        return x, stats, ""
+    reached = re.findall(r"t = ([-+0-9.eE]+)", said[0])
+    done = min(samples - 1, int(float(reached[-1]) / dt)) if reached else 0
+    x = np.empty((0, len(x0)))
+    if done > 0:  # integrated again on a shorter grid, which may fail earlier still
+        x, again, earlier = integrate_chunk(compiled, x0, p, done, dt, settings)
+        stats = {key: stats[key] + again[key] for key in STAT_KEYS}
+        if earlier:
+            return x, stats, earlier
+    t0 = float(p[LAYOUT.slices()["t0"]][0])
+    return x, stats, _failure(error, said[0], t0, t0 + dt * len(x))
+
+

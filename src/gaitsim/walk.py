@@ -1,0 +1,148 @@
+"""A walk as one object: the subject and its scaling, the gains scaled to the body, the compiled
+model, the pattern fitted to the body and the initial state, made in one place and run.
+
+    walk = gaitsim.Walk(height=1.60, mass=55.0)   # the average male scaled to that body
+    result = walk.run(10.0)                        # in memory
+    print(gaitsim.format_summary(result.summary()))
+    result.save("results/small")                   # a results folder
+    walk.run_to("results/long", 600.0)             # streamed to disk in bounded memory
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from pathlib import Path
+from typing import Iterable
+
+from gaitsim.analysis.gait import Strides, summary
+from gaitsim.body.subject import Subject, load_subject, scale_subject
+from gaitsim.common.physics import GRAVITY
+from gaitsim.dynamics import CompiledModel, Model, ModelParameters, compile_model
+from gaitsim.patterns import default_pattern
+from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.results.folder import ResultsFolder, write_results
+from gaitsim.results.recording import record
+from gaitsim.simulate import IntegratorSettings, Result, Run, simulate
+from gaitsim.viz.plots import grf_figure, hip_flexion_figure
+from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, for_body, initial_state
+
+FIGURES = ("grf.png", "hip_flexion.png")
+
+
+class Walk:
+    """A walk ready to run.
+
+    subject: a Subject, a subject TOML file, or None for the shipped average male; height [m]
+    and mass [kg] scale it (scale_subject).  pattern: a GaitPattern, a pattern JSON file, or
+    None for the shipped default.  params: the model's parameters (default: the default walk,
+    default_walk_parameters); support: the supporting components that act from outside (None:
+    as params says; () none).  The driving and supporting gains are scaled from the reference
+    body to this one unless scale_gains is False (walking/scaling.py).  balance: the trunk-sway
+    correction of the pattern (walking/balance.py).  fall: the stop condition (None: never).
+    """
+
+    def __init__(self, subject: Subject | str | Path | None = None,
+                 pattern: GaitPattern | str | Path | None = None,
+                 params: ModelParameters | None = None, *, height: float | None = None,
+                 mass: float | None = None, support: Iterable[str] | None = None,
+                 balance: bool = True, scale_gains: bool = True, fall: Fall | None = Fall()):
+        subject = subject if isinstance(subject, Subject) else load_subject(subject)
+        if height is not None or mass is not None:
+            subject = scale_subject(subject, subject.height if height is None else height,
+                                    subject.mass if mass is None else mass)
+        self.subject = subject
+        self.measured = (pattern if isinstance(pattern, GaitPattern) else
+                         default_pattern() if pattern is None else GaitPattern.from_json(pattern))
+        params = default_walk_parameters() if params is None else params
+        if support is not None:
+            params = replace(params, support=params.support.from_outside(support))
+        self.scale_gains, self.balance, self.fall = scale_gains, balance, fall
+        self.params = for_body(params, subject) if scale_gains else params
+        self.model = Model(subject)
+
+    def varied(self, params: ModelParameters) -> Walk:
+        """This walk with other parameters (scaled to the body as this walk's were), sharing
+        the compiled model, and the fitted pattern and start when the stiffness k is the same
+        (they depend on it through the static penetration)."""
+        other = copy.copy(self)
+        other.params = for_body(params, self.subject) if self.scale_gains else params
+        if params.contact.k != self.params.contact.k:
+            for name in ("pattern", "x0"):
+                other.__dict__.pop(name, None)
+        return other
+
+    @cached_property
+    def compiled(self) -> CompiledModel:
+        """The model compiled to C (loaded from the cache when it was built before)."""
+        return compile_model(self.model)
+
+    @cached_property
+    def pattern(self) -> GaitPattern:
+        """The measured pattern fitted to this body (walking/fitting.py)."""
+        return fit_to_subject(self.measured, self.model, self.params.contact.k,
+                              balance=self.balance)
+
+    @cached_property
+    def x0(self):
+        """The initial state: the pattern's pose and rates at t = 0, on the ground."""
+        return initial_state(self.pattern, self.model, self.params.contact.k)
+
+    def runner(self, settings: IntegratorSettings = IntegratorSettings()) -> Run:
+        """A Run of this walk, to be consumed chunk by chunk."""
+        return Run(self.compiled, self.x0, self.params, self.pattern, settings, stop=self.fall)
+
+    def run(self, duration: float = 10.0, settings: IntegratorSettings = IntegratorSettings(),
+            progress: bool = False) -> WalkResult:
+        """Walk ``duration`` seconds, every sample in memory."""
+        result = simulate(self.compiled, self.x0, self.params, self.pattern, duration, settings,
+                          progress=progress, stop=self.fall)
+        return WalkResult(**vars(result), pattern=self.pattern, biomod=self.model.biomod,
+                          weight=self.weight)
+
+    def run_to(self, folder: str | Path | ResultsFolder, duration: float = 10.0,
+               settings: IntegratorSettings = IntegratorSettings(),
+               progress: bool = False) -> tuple[Run, dict]:
+        """Walk into a results folder as it goes (bounded memory, results/folder.py); the
+        folder is checked before anything is compiled.  Returns the run (its status, message,
+        solver counters) and the walk's summary."""
+        if not isinstance(folder, ResultsFolder):
+            folder = ResultsFolder(folder, FIGURES)
+        run, strides, walked = self.runner(settings), Strides(), {}
+
+        def extra() -> dict:
+            walked.update(strides.summary(self.pattern, run.status, run.message))
+            return {"walk": walked}
+
+        record(run, folder, self.model.biomod, duration, progress=progress, observers=[strides],
+               extra=extra, figures=lambda recent: _figures(recent, self.weight))
+        return run, walked
+
+    @property
+    def weight(self) -> float:
+        """The body's weight [N]."""
+        return self.subject.segment_mass * GRAVITY
+
+
+@dataclass
+class WalkResult(Result):
+    """A walk's result: the samples and, to summarise and save them, its pattern and model."""
+
+    pattern: GaitPattern | None = field(default=None, repr=False)
+    biomod: str = field(default="", repr=False)
+    weight: float = 0.0
+
+    def summary(self) -> dict:
+        """What the walk did (analysis/gait.py): strides, speed, drift, effort, status."""
+        return summary(self, self.pattern)
+
+    def save(self, folder: str | Path) -> Path:
+        """Write the results folder (as `gaitsim walk` does) at ``folder``."""
+        return write_results(self, folder, self.biomod, extra={"walk": self.summary()},
+                             figures=_figures(self, self.weight))
+
+
+def _figures(result: Result, weight: float) -> dict:
+    return {"grf.png": grf_figure(result, weight), "hip_flexion.png": hip_flexion_figure(result)}
+
