@@ -6,7 +6,7 @@ percentage of the peak): the paper changed its integrator settings until results
 same.  Ten times looser is the baseline the ratio of wall times is against.  Targets
 (issue 4): >= 100x real time on one core, GRF change < 1 % of its peak.
 
-    python benchmarks/walk.py [--duration 10]
+    python benchmarks/walk.py [--duration 10] [--height H --mass M]
 """
 
 from __future__ import annotations
@@ -15,30 +15,23 @@ import argparse
 
 import numpy as np
 
-from gaitsim.body.subject import load_subject
-from gaitsim.dynamics import Model, compile_model
-from gaitsim.patterns import default_pattern
-from gaitsim.simulate import IntegratorSettings, simulate
-from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
+import gaitsim
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--height", type=float, help="scale the body to this height [m]")
+    ap.add_argument("--mass", type=float, help="scale the body to this mass [kg]")
     args = ap.parse_args()
-    model = Model(load_subject())
-    compiled = compile_model(model)
-    params = default_walk_parameters()
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
-    x0 = initial_state(pattern, model, params.contact.k)
-    default = IntegratorSettings().rtol
+    walk = gaitsim.Walk(height=args.height, mass=args.mass)
+    default = gaitsim.IntegratorSettings().rtol
     tighter, looser = (float(f"{default * f:g}") for f in (0.1, 10))  # 5e-7, not 5e-6 / 10
     runs = {}
     for tol in (default, tighter, looser):
-        settings = IntegratorSettings(rtol=tol, atol=tol)
-        simulate(compiled, x0, params, pattern, 0.1, settings, progress=False)  # warm up
-        result = simulate(compiled, x0, params, pattern, args.duration, settings,
-                          progress=False, stop=Fall())
+        settings = gaitsim.IntegratorSettings(rtol=tol, atol=tol)
+        walk.run(0.1, settings)  # warm up: the integrator is built once per grid
+        result = walk.run(args.duration, settings)
         runs[tol] = result
         simulated = result.t[-1] - result.t[0]
         print(f"rtol = atol = {tol:g}: {result.status}, {simulated:.2f} s in "

@@ -12,17 +12,16 @@ from gaitsim.patterns import default_pattern
 from gaitsim.patterns.symmetry import half_stride_later
 from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import simulate
-from gaitsim.walking import fit_to_subject, initial_state
+import gaitsim
+from gaitsim.walking import fit_to_subject
 
 
 @pytest.fixture(scope="module")
 def ground_only(compiled):
     """0.4 s of a walk start with every support off: the ground is the only external force."""
-    model = compiled.model
-    params = ModelParameters(support=SupportingWrench.off())
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k, balance=False)
-    x0 = initial_state(pattern, model, params.contact.k)
-    return simulate(compiled, x0, params, pattern, 0.4, progress=False)
+    walk = gaitsim.Walk(params=ModelParameters(support=SupportingWrench.off()), balance=False,
+                        fall=None)
+    return walk.run(0.4)
 
 
 def test_momentum_law_matches_the_contact_forces(compiled, ground_only):

@@ -1,8 +1,8 @@
 """Every reader fuzzed: the real files mutated (truncated, bytes flipped, inserted, deleted,
 lines repeated, numbers made huge or odd, other encodings, deep nesting).  A command either
 succeeds or exits 2 with a message naming the file, never a traceback, and then writes nothing;
-a pattern that reads is one the walk takes.  500 cases per reader, derandomised so that CI
-runs the same cases every time.
+a pattern that reads is one the walk takes.  500 cases per reader in the full suite (marked
+acceptance), 25 in the quick one; derandomised, so that every run sees the same cases.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from gaitsim.body.subject import default_subject_path
-from gaitsim.cli import main
+from gaitsim.cli import main, options
 from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
 from gaitsim.patterns.pattern import GaitPattern
@@ -28,8 +28,12 @@ from gaitsim.dynamics import ModelParameters, pack_parameters
 
 from conftest import TRIALS
 
-CASES = settings(max_examples=500, deadline=None, derandomize=True, database=None,
-                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+CAMPAIGNS = [pytest.param(500, marks=pytest.mark.acceptance, id="500"), pytest.param(25, id="25")]
+
+
+def cases(n: int):
+    return settings(max_examples=n, deadline=None, derandomize=True, database=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 ODD_NUMBERS = ["1e308", "-1e400", "nan", "inf", "-0", "0", "1e-320", "99999999999999999999",
                "-7", "true", '"3"', "[]", "{}", ""]
 NUMBER = re.compile(rb"-?\d+\.?\d*(?:[eE][-+]?\d+)?")
@@ -96,47 +100,63 @@ def _trimmed(path: Path, rows: int) -> bytes:
     return b"\n".join(lines[:end + 2 + rows]) + b"\n"
 
 
-@CASES
-@given(data=mutated(default_subject_path().read_bytes()))
-def test_subject_reader(data):
-    with tempfile.TemporaryDirectory() as tmp:
-        subject, biomod = Path(tmp) / "s.toml", Path(tmp) / "m.bioMod"
-        subject.write_bytes(data)
-        _run(["model", str(subject), "--biomod", str(biomod)], [biomod])
+@pytest.mark.parametrize("n", CAMPAIGNS)
+def test_subject_reader(n):
+    @cases(n)
+    @given(data=mutated(default_subject_path().read_bytes()))
+    def check(data):
+        with tempfile.TemporaryDirectory() as tmp:
+            subject, biomod = Path(tmp) / "s.toml", Path(tmp) / "m.bioMod"
+            subject.write_bytes(data)
+            _run(["model", str(subject), "--biomod", str(biomod)], [biomod])
+
+    check()
 
 
-@CASES
-@given(data=mutated(DEFAULT_PATTERN.read_bytes()))
-def test_pattern_reader(data):
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "p.json"
-        path.write_bytes(data)
-        try:
-            pattern = GaitPattern.from_json(path)
-        except InputError as err:
-            assert str(path) in str(err)
-            return
-        pack_parameters(ModelParameters(), pattern)  # what walk does with it
+@pytest.mark.parametrize("n", CAMPAIGNS)
+def test_pattern_reader(n):
+    @cases(n)
+    @given(data=mutated(DEFAULT_PATTERN.read_bytes()))
+    def check(data):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "p.json"
+            path.write_bytes(data)
+            try:
+                pattern = GaitPattern.from_json(path)
+            except InputError as err:
+                assert str(path) in str(err)
+                return
+            pack_parameters(ModelParameters(), pattern)  # what walk does with it
+
+    check()
 
 
-@CASES
-@given(data=mutated(MOTION.read_bytes()))
-def test_motion_reader(data):
-    with tempfile.TemporaryDirectory() as tmp:
-        motion, out = Path(tmp) / "m.mot", Path(tmp) / "p.json"
-        motion.write_bytes(data)
-        if _run(["fit", str(motion), "--out", str(out)], [out]) == 0:
-            GaitPattern.from_json(out)
+@pytest.mark.parametrize("n", CAMPAIGNS)
+def test_motion_reader(n):
+    @cases(n)
+    @given(data=mutated(MOTION.read_bytes()))
+    def check(data):
+        with tempfile.TemporaryDirectory() as tmp:
+            motion, out = Path(tmp) / "m.mot", Path(tmp) / "p.json"
+            motion.write_bytes(data)
+            if _run(["fit", str(motion), "--out", str(out)], [out]) == 0:
+                GaitPattern.from_json(out)
+
+    check()
 
 
-@CASES
-@given(data=mutated(_trimmed(GRF, 1400)))
-def test_force_plate_reader(data):
-    with tempfile.TemporaryDirectory() as tmp:
-        grf, out = Path(tmp) / "g.mot", Path(tmp) / "p.json"
-        grf.write_bytes(data)
-        if _run(["fit", str(MOTION), "--grf", str(grf), "--out", str(out)], [out]) == 0:
-            GaitPattern.from_json(out)
+@pytest.mark.parametrize("n", CAMPAIGNS)
+def test_force_plate_reader(n):
+    @cases(n)
+    @given(data=mutated(_trimmed(GRF, 1400)))
+    def check(data):
+        with tempfile.TemporaryDirectory() as tmp:
+            grf, out = Path(tmp) / "g.mot", Path(tmp) / "p.json"
+            grf.write_bytes(data)
+            if _run(["fit", str(MOTION), "--grf", str(grf), "--out", str(out)], [out]) == 0:
+                GaitPattern.from_json(out)
+
+    check()
 
 
 @pytest.fixture(scope="module")
@@ -146,12 +166,16 @@ def results(tmp_path_factory, compiled):
     return out
 
 
+@pytest.mark.parametrize("n", CAMPAIGNS)
 @pytest.mark.parametrize("name", ["grf.csv", "summary.json"])
-def test_results_folder_reader(results, name):
-    """validate reads a results folder's grf.csv and summary.json."""
-    plates = TRIALS / "opensim_subject01_treadmill" / "subject01_walk1_grf_15s.mot"
+def test_results_folder_reader(results, name, n, tmp_path):
+    """validate reads a results folder's grf.csv and summary.json (against the first 2.3 s of
+    subject01's plates: the reading, not the comparison, is fuzzed)."""
+    plates = tmp_path / "plates.mot"
+    plates.write_bytes(_trimmed(TRIALS / "opensim_subject01_treadmill" /
+                                "subject01_walk1_grf_15s.mot", 1400))
 
-    @CASES
+    @cases(n)
     @given(data=mutated((results / name).read_bytes()))
     def check(data):
         with tempfile.TemporaryDirectory() as tmp:
@@ -172,17 +196,30 @@ OPTIONS = {"--height": st.floats(allow_nan=True, allow_infinity=True),
            "--support": st.text(max_size=12)}
 
 
-@CASES
-@given(option=st.sampled_from(sorted(OPTIONS)), data=st.data())
-def test_walk_options(option, data):
+def _valid_support(text: str) -> bool:
+    try:
+        options.support(text)
+    except InputError:
+        return False
+    return not text.startswith("-")
+
+
+@pytest.mark.parametrize("n", CAMPAIGNS)
+def test_walk_options(n):
     """Out-of-range options exit 2 naming the option, before anything is built; in-range
     ones are left to the other tests (they would walk)."""
-    value = data.draw(OPTIONS[option])
-    text = repr(value) if isinstance(value, float) else value
     plausible = {"--height": lambda v: 0.5 <= v <= 2.5, "--mass": lambda v: 10 <= v <= 300,
-                 "--support": lambda v: all(c in "xyz,yawpitchroll" for c in v)}
-    if option in plausible and plausible[option](value):
-        return
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "w"
-        assert _run(["walk", option, text, "--out", str(out), "--quiet"], [out]) == 2
+                 "--support": _valid_support}
+
+    @cases(n)
+    @given(option=st.sampled_from(sorted(OPTIONS)), data=st.data())
+    def check(option, data):
+        value = data.draw(OPTIONS[option])
+        text = repr(value) if isinstance(value, float) else value
+        if option in plausible and plausible[option](value):
+            return
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "w"
+            assert _run(["walk", option, text, "--out", str(out), "--quiet"], [out]) == 2
+
+    check()

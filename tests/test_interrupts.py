@@ -14,9 +14,7 @@ import pytest
 
 from gaitsim import walk as walk_module
 from gaitsim.cli import main
-from gaitsim.simulate import simulate
-from gaitsim.walking import default_walk_parameters, fit_to_subject, initial_state
-from gaitsim.patterns import default_pattern
+import gaitsim
 
 
 def _running(out, timeout=120.0):
@@ -57,12 +55,11 @@ def test_a_signal_ends_the_walk_as_interrupted_with_its_results(tmp_path, compil
 
 
 def test_ctrl_c_in_a_library_call_keeps_the_samples(compiled):
-    params = default_walk_parameters()
-    pattern = fit_to_subject(default_pattern(), compiled.model, params.contact.k)
-    x0 = initial_state(pattern, compiled.model, params.contact.k)
+    walk = gaitsim.Walk()
+    walk.x0  # noqa: B018 (fit the pattern before the clock starts)
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
-    result = simulate(compiled, x0, params, pattern, 60.0, progress=False)
+    result = walk.run(60.0)
     timer.join()
     assert result.status == "interrupted" and "SIGINT" in result.message
     assert 0.0 < result.t[-1] < 60.0 and len(result.t) == round(result.t[-1] * 1000) + 1

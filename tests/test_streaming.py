@@ -4,21 +4,18 @@ the same tables, the same walk summary; the figures' window keeps only the lates
 import numpy as np
 import pytest
 
+import gaitsim
+
 from gaitsim.analysis.gait import Strides, summary
-from gaitsim.patterns import default_pattern
 from gaitsim.results.folder import TABLES, ResultsFolder, write_results
 from gaitsim.simulate.result import Result
 from gaitsim.results.window import Window
-from gaitsim.simulate import Run
-from gaitsim.walking import default_walk_parameters, fit_to_subject, initial_state
 
 
 @pytest.fixture(scope="module")
 def streamed(compiled, tmp_path_factory):
-    params = default_walk_parameters()
-    pattern = fit_to_subject(default_pattern(), compiled.model, params.contact.k)
-    x0 = initial_state(pattern, compiled.model, params.contact.k)
-    run = Run(compiled, x0, params, pattern)
+    walk = gaitsim.Walk()
+    run, pattern = walk.runner(), walk.pattern
     folder = ResultsFolder(tmp_path_factory.mktemp("s") / "streamed")
     folder.start(compiled.model.biomod, run.parameters)
     strides, window, parts = Strides(), Window(2.0), []

@@ -10,33 +10,29 @@ import dataclasses
 import numpy as np
 import pytest
 
-from gaitsim.analysis.gait import summary
+import gaitsim
 from gaitsim.analysis.validation import against_plates
 from gaitsim.common.physics import GRAVITY
-from gaitsim.body.subject import load_subject, scale_subject
-from gaitsim.walking.scaling import for_body
-from gaitsim.dynamics import Model, compile_model
-from gaitsim.patterns import default_pattern
 from gaitsim.patterns.forceplates import read_force_plates
-from gaitsim.simulate import simulate
-from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
 
+pytestmark = pytest.mark.acceptance
 DURATION = 20.0
 LIMIT_REACHED = 55.0  # % of the measured maximum: the default walk reaches 50.5 and 50.2
-# (44.9 and 44.7 with the gains before the body scaling, which let three bodies fall)
 
 
-def _walk(compiled, params):
-    model = compiled.model
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
-    x0 = initial_state(pattern, model, params.contact.k)
-    result = simulate(compiled, x0, params, pattern, DURATION, progress=False, stop=Fall())
-    return result, summary(result, pattern)
+def _walk(walk: gaitsim.Walk):
+    result = walk.run(DURATION)
+    return result, result.summary()
 
 
 @pytest.fixture(scope="module")
-def default_walk(compiled):
-    return _walk(compiled, default_walk_parameters())
+def nominal(compiled):
+    return gaitsim.Walk()
+
+
+@pytest.fixture(scope="module")
+def default_walk(nominal):
+    return _walk(nominal)
 
 
 def test_default_walk_20_s(default_walk):
@@ -51,13 +47,13 @@ def test_default_walk_20_s(default_walk):
 
 
 @pytest.fixture(scope="module")
-def grf_agreement(default_walk, compiled, trials) -> dict:
+def grf_agreement(default_walk, nominal, trials) -> dict:
     """Vertical GRF of the walk's stances from 2.5 s on against subject01's force plates."""
     result = default_walk[0]
     plates = read_force_plates(trials / "opensim_subject01_treadmill"
                                / "subject01_walk1_grf_15s.mot")
     return against_plates(result.t, {f: result.grf[:, i, 2] for i, f in enumerate("rl")},
-                          plates, compiled.model.subject.segment_mass * GRAVITY,
+                          plates, nominal.weight,
                           72.6 * GRAVITY, 2.5)
 
 
@@ -78,10 +74,10 @@ def test_default_walk_grf_within_the_papers_15_percent(grf_agreement):
 
 @pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
 @pytest.mark.parametrize("factor", [0.8, 1.2])
-def test_walks_with_contact_constants_20_percent_off(compiled, name, factor):
-    params = default_walk_parameters()
+def test_walks_with_contact_constants_20_percent_off(nominal, name, factor):
+    params = gaitsim.default_walk_parameters()
     contact = dataclasses.replace(params.contact, **{name: getattr(params.contact, name) * factor})
-    result, s = _walk(compiled, dataclasses.replace(params, contact=contact))
+    result, s = _walk(nominal.varied(dataclasses.replace(params, contact=contact)))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
 
@@ -95,9 +91,7 @@ def test_scaled_subjects_walk_20_s(height, mass, lateral):
     default pattern 20 s too.  1.55 m, 1.95 m and 1.90 m were in the search that found the
     gains, the others not; the heaviest and the smallest drift sideways by 0.96 and 0.92 m
     (docs/walking.md), more than the default walk may."""
-    subject = scale_subject(load_subject(), height, mass)
-    compiled = compile_model(Model(subject))
-    result, s = _walk(compiled, for_body(default_walk_parameters(), subject))
+    result, s = _walk(gaitsim.Walk(height=height, mass=mass))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
     assert abs(s["lateral_drift_m"]) < lateral

@@ -17,7 +17,7 @@ from gaitsim.patterns import default_pattern
 from gaitsim.walking.scenarios import stand
 from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import simulate
-from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, initial_state
+import gaitsim
 
 J = {n: i for i, n in enumerate(REVOLUTE_NAMES)}
 
@@ -122,17 +122,13 @@ def test_virtual_support_holds_a_standing_body(compiled):
 
 @pytest.fixture(scope="module")
 def short_walk(compiled):
-    model = compiled.model
-    params = default_walk_parameters()
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
-    x0 = initial_state(pattern, model, params.contact.k)
-    return simulate(compiled, x0, params, pattern, 2.0, progress=False, stop=Fall()), pattern
+    return gaitsim.Walk().run(2.0)
 
 
 def test_short_walk_does_not_fall(short_walk):
-    result, pattern = short_walk
+    result = short_walk
     assert result.status == "complete", result.message
-    s = summary(result, pattern)
+    s = result.summary()
     assert s["strides"] >= 1
     assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.1
     assert np.all(result.supporting_wrench == 0.0)  # nothing from outside
@@ -143,11 +139,7 @@ def test_newton_converges_through_the_start(compiled):
     3 ms, and its support weight with it: the Newton Jacobian holds the virtual support's
     dependence on the feet's forces.  Without it Newton failed on 4,324 of the first 10 ms's
     11,802 steps (with it: 1 of 209)."""
-    model = compiled.model
-    params = default_walk_parameters()
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
-    x0 = initial_state(pattern, model, params.contact.k)
-    result = simulate(compiled, x0, params, pattern, 0.01, progress=False)
+    result = gaitsim.Walk(fall=None).run(0.01)
     stats = result.solver_stats
     assert result.complete, result.message
     assert stats["nsteps"] < 500
@@ -156,10 +148,7 @@ def test_newton_converges_through_the_start(compiled):
 
 def test_fall_is_detected_and_kept(compiled):
     """Without any support or stabiliser the model falls; results stop at the fall."""
-    model = compiled.model
-    params = ModelParameters(support=SupportingWrench.off())
-    pattern = fit_to_subject(default_pattern(), model, params.contact.k)
-    x0 = initial_state(pattern, model, params.contact.k)
-    result = simulate(compiled, x0, params, pattern, 5.0, progress=False, stop=Fall())
+    walk = gaitsim.Walk(params=ModelParameters(support=SupportingWrench.off()))
+    result = walk.run(5.0)
     assert result.status == "fell" and result.message.startswith("fell at t = ")
     assert result.t[-1] < 5.0 and np.isfinite(result.q).all()

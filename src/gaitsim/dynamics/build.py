@@ -18,8 +18,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from gaitsim import __version__
 from gaitsim.common.errors import InputError
+from gaitsim.common.version import VERSION
 from gaitsim.dynamics.equations import Model
 from gaitsim.dynamics.layout import LAYOUT, OUTPUTS
 from gaitsim.dynamics.newton import dae_jacobian
@@ -36,7 +36,7 @@ def cache_key(model: Model) -> str:
     compiler flags, the versions, and every source file of the layers the compiled code is
     made of (COMPILED_FROM; a new file there counts without being named)."""
     h = hashlib.sha256()
-    for part in (model.biomod, repr(LAYOUT), OPT_LEVEL, ca.__version__, __version__):
+    for part in (model.biomod, repr(LAYOUT), OPT_LEVEL, ca.__version__, VERSION):
         h.update(part.encode())
     root = Path(__file__).parents[1]
     files = sorted(f for name in COMPILED_FROM for f in

@@ -1,0 +1,26 @@
+"""The architecture as a contract: each package one layer, data flowing one way (the
+import-linter contract in pyproject.toml), and short modules."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from conftest import REPO
+
+MAX_LINES = 300
+
+
+def test_no_module_imports_a_layer_above_it():
+    lint = shutil.which("lint-imports", path=str(Path(sys.executable).parent))
+    assert lint, "import-linter is part of the test extras"
+    done = subprocess.run([lint], cwd=REPO, capture_output=True, encoding="utf-8",
+                          errors="replace")
+    assert done.returncode == 0, done.stdout[-3000:]
+    assert "1 kept, 0 broken" in done.stdout
+
+
+def test_no_module_is_longer_than_300_lines():
+    long = {str(p.relative_to(REPO)): n for p in (REPO / "src").rglob("*.py")
+            if (n := len(p.read_text().splitlines())) > MAX_LINES}
+    assert not long
