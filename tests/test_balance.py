@@ -7,6 +7,7 @@ import pytest
 from gaitsim.walking.balance import balance_sway, momentum_function, required_cop_y
 from gaitsim.common.physics import GRAVITY
 from gaitsim.body.skeleton import index
+from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.symmetry import half_stride_later
@@ -19,8 +20,8 @@ from gaitsim.walking import fit_to_subject
 @pytest.fixture(scope="module")
 def ground_only(compiled):
     """0.4 s of a walk start with every support off: the ground is the only external force."""
-    walk = gaitsim.Walk(params=ModelParameters(support=SupportingWrench.off()), balance=False,
-                        fall=None)
+    off = ModelParameters(support=SupportingWrench.off(), stabilisers=Stabilisers.off())
+    walk = gaitsim.Walk(params=off, balance=False, fall=None)
     return walk.run(0.4)
 
 

@@ -1,6 +1,8 @@
 """Walking: the stabilisers' laws, phase detection, the virtual support, and a short walk."""
 
 import casadi as ca
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -24,7 +26,8 @@ J = {n: i for i, n in enumerate(REVOLUTE_NAMES)}
 
 def _offsets(q, error, weights, **gains):
     out = target_offsets(ca.DM(q), ca.DM(error), ca.DM.zeros(6), ca.DM(weights),
-                         ca.DM(Stabilisers(**gains).as_list()), ca.DM([-0.08, 0.08]))
+                         ca.DM(replace(Stabilisers.off(), **gains).as_list()),
+                         ca.DM([-0.08, 0.08]))
     return np.array(out).ravel()
 
 
@@ -100,7 +103,7 @@ def _stand_tilted(compiled, virtual_pitch: bool):
                       TorqueGains(on=c == "yaw", virtual=c == "roll" or
                                   (c == "pitch" and virtual_pitch)))
                   for c in ("x", "y", "z", "yaw", "pitch", "roll")}
-    params = ModelParameters(support=SupportingWrench(components))
+    params = ModelParameters(support=SupportingWrench(components), stabilisers=Stabilisers.off())
     x0, params, pattern = stand(compiled.model.subject, params)
     x0[index("lower_trunk_pitch")] += 0.05  # leaning forward, joints at their targets
     return simulate(compiled, x0, params, pattern, 2.0, progress=False)
@@ -148,7 +151,8 @@ def test_newton_converges_through_the_start(compiled):
 
 def test_fall_is_detected_and_kept(compiled):
     """Without any support or stabiliser the model falls; results stop at the fall."""
-    walk = gaitsim.Walk(params=ModelParameters(support=SupportingWrench.off()))
+    walk = gaitsim.Walk(params=ModelParameters(support=SupportingWrench.off(),
+                                               stabilisers=Stabilisers.off()))
     result = walk.run(5.0)
     assert result.status == "fell" and result.message.startswith("fell at t = ")
     assert result.t[-1] < 5.0 and np.isfinite(result.q).all()

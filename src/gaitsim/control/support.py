@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 from gaitsim.body.skeleton import ROOT_COORDINATES
 from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
+from gaitsim.control.tuned import GAINS
 
 COMPONENTS = ("x", "y", "z", "yaw", "pitch", "roll")
 
@@ -44,18 +45,32 @@ class TorqueGains:
 
 
 def _default_components() -> dict[str, ForceGains | TorqueGains]:
-    return {c: (ForceGains() if i < 3 else TorqueGains()) for i, c in enumerate(COMPONENTS)}
+    """The default walk's: nothing from outside; height, pitch and roll by the legs, with the
+    tuned gains (control/tuned.py)."""
+    g = GAINS
+    return {"x": ForceGains(on=False), "y": ForceGains(on=False),
+            "z": ForceGains(psi=g["psi_z"], eta=g["eta_z"], on=False, virtual=True),
+            "yaw": TorqueGains(on=False),
+            "pitch": TorqueGains(psi=g["psi_pitch"], eta=g["eta_pitch"], on=False, virtual=True),
+            "roll": TorqueGains(psi=g["psi_roll"], eta=g["eta_roll"], on=False, virtual=True)}
 
 
 @dataclass(frozen=True)
 class SupportingWrench:
-    """The six supporting components by name (x, y, z, yaw, pitch, roll)."""
+    """The six supporting components by name (x, y, z, yaw, pitch, roll); by default the
+    default walk's (none from outside), :meth:`paper` all six from outside (the paper's)."""
 
     components: dict[str, ForceGains | TorqueGains] = field(default_factory=_default_components)
 
     def __post_init__(self):
         if set(self.components) != set(COMPONENTS):
             raise InputError(f"needs exactly the components {COMPONENTS}", where="support")
+
+    @classmethod
+    def paper(cls) -> "SupportingWrench":
+        """All six components applied from outside, with the components' default gains."""
+        return cls({c: (ForceGains() if i < 3 else TorqueGains()) for i, c in
+                    enumerate(COMPONENTS)})
 
     @classmethod
     def off(cls) -> "SupportingWrench":

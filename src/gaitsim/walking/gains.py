@@ -1,60 +1,49 @@
-"""The default walk's gains: what `gaitsim tune` found (data/tuned_walk.json), within the
-bounds it searches."""
+"""The default walk: ModelParameters() (its gains from control/tuned.py), and the same walk
+with other values of the gains `gaitsim tune` searches (TUNABLE, their bounds).
+
+Yaw by the paper's algorithm; vertical position, pitch and roll by the virtual support
+through the legs in support; lateral balance by the swing hip (the trunk's offset from the
+stance foot and its lateral speed), the stance ankle and the stance hip (roll), with the swing
+leg kept in the world frame; forward position left to the pattern.  docs/walking.md has the
+equations.
+"""
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
+from dataclasses import replace
 
-from gaitsim.control.stabilisers import Stabilisers
-from gaitsim.control.support import ForceGains, SupportingWrench, TorqueGains
+from gaitsim.control.tuned import BOUNDS as TUNABLE
+from gaitsim.control.tuned import GAINS, STABILISER_GAINS
 from gaitsim.dynamics import ModelParameters
 
-# Gains of the default walk that `gaitsim tune` searches, within these bounds (low, high).  Their
-# values are the shipped search's result, data/tuned_walk.json, and nowhere else.
-TUNABLE = {
-    "delta": (0.1, 20.0),                        # yaw, the paper's delta [rad/rad]
-    "psi_z": (2e3, 2e5), "eta_z": (2e2, 2e4),    # virtual vertical support [N/m], [N s/m]
-    "psi_pitch": (2e2, 2e4), "eta_pitch": (20.0, 2e3),  # virtual pitch support [N m/rad], ...
-    "psi_roll": (2e2, 2e4), "eta_roll": (20.0, 2e3),    # virtual roll support
-    "delta_y": (0.02, 5.0), "delta_vy": (0.005, 2.0),   # lateral: swing hip [rad/m], [rad s/m]
-    "delta_ankle_y": (0.1, 10.0),                       # lateral: stance ankle [rad/m]
-    "delta_roll": (0.05, 10.0),                         # roll: stance hip [rad/rad]
-    "delta_swing": (0.05, 2.0),                         # swing leg in the world [rad/rad]
-}
-STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll", "delta_swing")
-TUNED = Path(__file__).parents[1] / "data" / "tuned_walk.json"
+SUPPORT_GAINS = {"psi_z": ("z", "psi"), "eta_z": ("z", "eta"),
+                 "psi_pitch": ("pitch", "psi"), "eta_pitch": ("pitch", "eta"),
+                 "psi_roll": ("roll", "psi"), "eta_roll": ("roll", "eta")}
 
 
 def tuned_gains() -> dict[str, float]:
-    """The default walk's gains: the shipped result of `gaitsim tune` (its file also says how
-    it was found)."""
-    found = json.loads(TUNED.read_text(encoding="utf-8"))["gains"]
-    return {name: float(found[name]) for name in TUNABLE}
+    """The default walk's values of the tuned gains."""
+    return dict(GAINS)
 
 
 def walk_parameters(gains: dict[str, float] | None = None) -> ModelParameters:
-    """The default walk's structure with its gains, changed by ``gains``: all six supporting
-    components off from outside.
-
-    Yaw by the paper's algorithm; vertical position, pitch and roll by the virtual support
-    through the legs in support; lateral balance by the swing hip (the trunk's offset from the
-    stance foot and its lateral speed), the stance ankle and the stance hip (roll), with the
-    swing leg kept in the world frame; forward position left to the pattern (the walk keeps its
-    speed within a few per cent).  docs/walking.md has the equations.
-    """
-    g = tuned_gains() | (gains or {})
-    support = SupportingWrench({
-        "x": ForceGains(on=False), "y": ForceGains(on=False),
-        "z": ForceGains(psi=g["psi_z"], eta=g["eta_z"], on=False, virtual=True),
-        "yaw": TorqueGains(on=False),
-        "pitch": TorqueGains(psi=g["psi_pitch"], eta=g["eta_pitch"], on=False, virtual=True),
-        "roll": TorqueGains(psi=g["psi_roll"], eta=g["eta_roll"], on=False, virtual=True)})
-    stabilisers = Stabilisers(**{k: g[k] for k in STABILISER_GAINS})
-    return ModelParameters(support=support, stabilisers=stabilisers)
+    """The default walk with some of its tuned gains (TUNABLE's names) changed."""
+    params = ModelParameters()
+    gains = gains or {}
+    unknown = set(gains) - set(TUNABLE)
+    if unknown:
+        raise KeyError(f"not tuned gains: {sorted(unknown)}")
+    stabilisers = replace(params.stabilisers, **{k: v for k, v in gains.items()
+                                                 if k in STABILISER_GAINS})
+    components = dict(params.support.components)
+    for name, value in gains.items():
+        if name in SUPPORT_GAINS:
+            component, gain = SUPPORT_GAINS[name]
+            components[component] = replace(components[component], **{gain: value})
+    return replace(params, stabilisers=stabilisers,
+                   support=replace(params.support, components=components))
 
 
 def default_walk_parameters() -> ModelParameters:
-    """The default walk with the shipped tuned gains."""
-    return walk_parameters()
-
+    """The default walk: ModelParameters()."""
+    return ModelParameters()

@@ -11,6 +11,8 @@ from gaitsim.body.skeleton import N_Q, index
 from gaitsim.body.subject import Subject
 from gaitsim.contact import ContactParameters
 from gaitsim.body.subject import N_POINTS
+from gaitsim.control.stabilisers import Stabilisers
+from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import ModelParameters
 
 
@@ -35,8 +37,11 @@ def standing_height(subject: Subject, contact: ContactParameters) -> float:
     return leg + subject.ankle_height - penetration
 
 
-def stand(subject: Subject, params: ModelParameters = ModelParameters()):
-    """Upright, feet flat on the ground at their static penetration, support on."""
+def stand(subject: Subject, params: ModelParameters | None = None):
+    """Upright, feet flat on the ground at their static penetration; by default the paper's
+    supporting wrench on from outside and no stabiliser."""
+    if params is None:
+        params = ModelParameters(support=SupportingWrench.paper(), stabilisers=Stabilisers.off())
     pose = np.zeros(N_Q)
     pose[index("lower_trunk_tz")] = standing_height(subject, params.contact)
     return np.concatenate([pose, np.zeros(N_Q)]), params, HeldPose(pose)

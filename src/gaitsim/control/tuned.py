@@ -1,0 +1,28 @@
+"""The default walk's feedback gains: what `gaitsim tune` found, read from the shipped
+data/tuned_walk.json (the file also says how they were found).  This file is where their values
+come from; BOUNDS are where the search may take them.
+
+The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
+z, pitch and roll are those of the default SupportingWrench.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+
+BOUNDS = {
+    "delta": (0.1, 20.0),                        # yaw, the paper's delta [rad/rad]
+    "psi_z": (2e3, 2e5), "eta_z": (2e2, 2e4),    # virtual vertical support [N/m], [N s/m]
+    "psi_pitch": (2e2, 2e4), "eta_pitch": (20.0, 2e3),  # virtual pitch [N m/rad], [N m s/rad]
+    "psi_roll": (2e2, 2e4), "eta_roll": (20.0, 2e3),    # virtual roll
+    "delta_y": (0.02, 5.0), "delta_vy": (0.005, 2.0),   # lateral: swing hip [rad/m], [rad s/m]
+    "delta_ankle_y": (0.1, 10.0),                       # lateral: stance ankle [rad/m]
+    "delta_roll": (0.05, 10.0),                         # roll: stance hip [rad/rad]
+    "delta_swing": (0.05, 2.0),                         # swing leg in the world [rad/rad]
+}
+STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll", "delta_swing")
+FILE = resources.files("gaitsim") / "data" / "tuned_walk.json"
+GAINS = {name: float(value) for name, value in json.loads(FILE.read_text("utf-8"))["gains"].items()
+         if name in BOUNDS}
+assert set(GAINS) == set(BOUNDS), f"{FILE} lacks gains {set(BOUNDS) - set(GAINS)}"
