@@ -36,7 +36,7 @@ def test_stand_results_folder_reproducible(tmp_path, compiled):
     assert summary["status"] == "complete" and summary["samples"] == 301
     assert summary["parameters"]["model"]["contact"]["k"] == 1.5e4
     header = (folders[0] / "grf.csv").read_text().splitlines()[0]
-    assert header.startswith("time,r_Fx,r_Fy,r_Fz,r_COPx,r_COPy,l_Fx")
+    assert header.startswith("time,r_Fx,r_Fy,r_Fz,r_COPx,r_COPy,r_Tz,l_Fx")
 
 
 def test_walk_writes_summary_and_plots(tmp_path, compiled, trials):

@@ -78,16 +78,17 @@ def mutated(draw, original: bytes) -> bytes:
     return data
 
 
-def _run(argv: list[str], outputs: list[Path]) -> int:
-    """main(argv): 0, or 2 with a message and none of ``outputs`` written; never a traceback."""
+def _run(argv: list[str], outputs: list[Path], allowed=(0, 2)) -> int:
+    """main(argv): 0, or 2 with a message and none of ``outputs`` written; never a traceback
+    (validate may also find nothing to compare: 1, with a message)."""
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
         try:
             status = main(argv)
         except SystemExit as exit_:  # argparse
             status = exit_.code
-    assert status in (0, 2), err.getvalue()
-    if status == 2:
+    assert status in allowed, err.getvalue()
+    if status in (1, 2):
         assert "error" in err.getvalue()
         assert not [p for p in outputs if p.exists()], err.getvalue()
     return status
@@ -183,7 +184,8 @@ def test_results_folder_reader(results, name, n, tmp_path):
             shutil.copytree(results, folder)
             (folder / name).write_bytes(data)
             written = [folder / "grf_validation.json", folder / "grf_validation.png"]
-            _run(["validate", str(folder), "--grf", str(plates), "--mass", "72.6"], written)
+            _run(["validate", str(folder), "--grf", str(plates), "--mass", "72.6"], written,
+                 allowed=(0, 1, 2))
 
     check()
 

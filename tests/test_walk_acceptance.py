@@ -52,7 +52,7 @@ def grf_agreement(default_walk, nominal, trials) -> dict:
     result = default_walk[0]
     plates = read_force_plates(trials / "opensim_subject01_treadmill"
                                / "subject01_walk1_grf_15s.mot")
-    return against_plates(result.t, {f: result.grf[:, i, 2] for i, f in enumerate("rl")},
+    return against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
                           plates, nominal.weight,
                           72.6 * GRAVITY, 2.5)
 

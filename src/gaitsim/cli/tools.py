@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
-from gaitsim.analysis.validation import against_plates
+import numpy as np
+
+from gaitsim.analysis.validation import FOOT, against_plates
 from gaitsim.body.biomod import biomod_text, written_by_gaitsim
 from gaitsim.body.table import table1
 from gaitsim.cli import options
+from gaitsim.cli.run import EXIT_FAILED
 from gaitsim.common import interrupts
 from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
@@ -21,6 +25,9 @@ from gaitsim.tune import FORMAT, TuneSettings, tune, write
 from gaitsim.viz.validation import figure
 
 VALIDATION = ("grf_validation.json", "grf_validation.png")
+DEFAULT_PLATES = (Path(__file__).parents[1] / "data" / "trials" / "opensim_subject01_treadmill"
+                  / "subject01_walk1_grf_15s.mot")
+DEFAULT_MASS = 72.6  # kg, subject01 (its README)
 
 
 def add_parsers(sub) -> None:
@@ -46,8 +53,10 @@ def add_parsers(sub) -> None:
 
     val = sub.add_parser("validate", help="compare a walk's vertical GRF with force plates")
     val.add_argument("results", help="results folder of `gaitsim walk`")
-    val.add_argument("--grf", required=True, help="measured per-foot GRF (.mot/.sto/.csv)")
-    val.add_argument("--mass", type=float, required=True, help="measured subject's mass [kg]")
+    val.add_argument("--grf", help="measured per-foot GRF (.mot/.sto/.csv); default: the "
+                     "shipped subject01 treadmill plates")
+    val.add_argument("--mass", type=float, help="the measured subject's mass [kg], needed with "
+                     f"--grf (subject01: {DEFAULT_MASS:g})")
     val.add_argument("--skip", type=float, default=2.5,
                      help="ignore simulated stances starting before this time [s] (2.5)")
     val.set_defaults(func=validate_command)
@@ -100,25 +109,64 @@ def scaled_bodies(text: str) -> tuple:
 
 def validate_command(args) -> int:
     folder = Path(args.results)
-    if not (args.mass > 0 and math.isfinite(args.mass)):
-        raise InputError(f"must be a positive mass in kg, got {args.mass!r}", where="--mass")
+    plates_path, mass = _plates(args)
     if listed(folder) is None:
         raise InputError("not a results folder of gaitsim (no .gaitsim marker)", file=folder)
     check_folder(folder, "results")
-    time, fz, subject = walk_forces(folder)
-    result = against_plates(time, fz, read_force_plates(args.grf),
-                            subject.segment_mass * GRAVITY, args.mass * GRAVITY, args.skip)
+    walk = walk_forces(folder)
+    if walk.status != "complete":
+        print(f"gaitsim: error: {folder}: the walk did not complete ({walk.status}: "
+              f"{walk.message}); its last stances would be averaged into the figures",
+              file=sys.stderr)
+        return EXIT_FAILED
+    weight = walk.subject.segment_mass * GRAVITY
+    plates = read_force_plates(plates_path)
+    result = against_plates(walk.time, walk.forces, plates, weight, mass * GRAVITY, args.skip)
+    missing = [FOOT[f] for f, c in result.items() if c is None]
+    if missing:
+        print(f"gaitsim: error: no complete stance of the {' and '.join(missing)} foot to "
+              f"compare (after --skip {args.skip:g} s in {folder}, or in {plates_path})",
+              file=sys.stderr)
+        return EXIT_FAILED
+    later = walk.time >= args.skip
+    share = (float(np.mean(walk.support_z[later]) / weight)
+             if walk.support_z is not None and later.any() else 0.0)
     for foot, c in result.items():
-        if c:
-            print(f"{foot}: max difference {c['max_difference_percent_of_max']:.1f} % of the "
-                  f"measured maximum, RMSE {c['rmse_percent_bw']:.1f} % BW, r = "
-                  f"{c['pearson_r']:.3f} ({c['stances_simulated']} simulated, "
-                  f"{c['stances_measured']} measured stances)")
-        else:
-            print(f"{foot}: no complete stance to compare")
+        print(_line(foot, c))
+    if abs(share) > 0.01:
+        print(f"the supporting force carries {100 * share:.1f} % of the body weight: the feet's "
+              "forces are compared with the whole weight, so they fall short by that much")
     mark(folder, VALIDATION)
     write_text(folder / VALIDATION[0], json.dumps(
-        {"grf": str(args.grf), "mass_kg": args.mass, "skip_s": args.skip, "feet": result},
-        indent=1, sort_keys=True) + "\n")
+        {"grf": str(plates_path), "mass_kg": mass, "skip_s": args.skip,
+         "support_share_of_weight": share, "feet": result}, indent=1, sort_keys=True) + "\n")
     write_png(figure(result), folder / VALIDATION[1])
     return 0
+
+
+def _plates(args) -> tuple[Path, float]:
+    """--grf and --mass, or the shipped subject01 plates and mass when --grf is absent."""
+    if args.grf is None:
+        return DEFAULT_PLATES, DEFAULT_MASS if args.mass is None else args.mass
+    if args.mass is None:
+        raise InputError("is needed with --grf: the measured subject's mass [kg]",
+                         where="--mass")
+    if not (args.mass > 0 and math.isfinite(args.mass)):
+        raise InputError(f"must be a positive mass in kg, got {args.mass!r}", where="--mass")
+    return Path(args.grf), args.mass
+
+
+def _line(foot: str, c: dict) -> str:
+    """One foot's figures, the vertical first."""
+    parts = [f"{foot}: vertical max difference {c['max_difference_percent_of_max']:.1f} % of "
+             f"the measured maximum, RMSE {c['rmse_percent_bw']:.1f} % BW, r {c['pearson_r']:.3f}"]
+    for name, k in c["components"].items():
+        if name != "vertical":
+            parts.append(f"{name.replace('_', '-')} RMSE {k['rmse_percent_bw']:.1f} % BW, "
+                         f"r {k['pearson_r']:.3f}")
+    sf = c["stance_fraction"]
+    if sf["simulated"] is not None and sf["measured"] is not None:
+        parts.append(f"stance {100 * sf['simulated']:.1f} % of the stride (measured "
+                     f"{100 * sf['measured']:.1f} %)")
+    return "; ".join(parts) + f" ({c['stances_simulated']} simulated, {c['stances_measured']} " \
+        "measured stances)"

@@ -1,9 +1,10 @@
-"""Per-foot force-plate records: the vertical ground reaction force and the ground's height.
+"""Per-foot force-plate records: the ground reaction force and the ground's height.
 
-Column names follow OpenSim's per-foot external loads: ``ground_force_r_vy`` or
-``right_foot_force_vy`` (vertical force, N) and ``..._py`` (centre of pressure height, m).  The
-centre of pressure is meaningless while a foot is unloaded, so it is read only where the vertical
-force exceeds the contact threshold.
+Column names follow OpenSim's per-foot external loads: ``ground_force_r_vx``, ``_vy``,
+``_vz`` or ``right_foot_force_vx`` ... (force, N, in OpenSim's lab axes: X forward, Y up, Z
+right) and ``..._py`` (centre of pressure height, m).  The centre of pressure is meaningless
+while a foot is unloaded, so it is read only where the vertical force exceeds the contact
+threshold.
 """
 
 from __future__ import annotations
@@ -23,19 +24,28 @@ SIDE_WORDS = {"r": ("r", "right"), "l": ("l", "left")}
 
 @dataclass(frozen=True)
 class ForcePlates:
-    """Vertical force per foot (N) over time (s), and the ground's lab height (m)."""
+    """Force per foot (N) over time (s): vertical, and in gaitsim's axes (x forward, y left,
+    z up) all three components where the file has them (None where it has only the vertical);
+    and the ground's lab height (m)."""
 
     path: Path
     time: np.ndarray
     vertical: dict[str, np.ndarray]
     ground_height: float
+    forces: dict[str, np.ndarray] | None = None  # foot -> (n, 3)
 
 
 def read_force_plates(path: str | Path) -> ForcePlates:
     """Read a per-foot GRF file (.mot, .sto or .csv)."""
     table = read_table(path)
     vertical = {s: table.column(_column(table, s, "vy")) for s in SIDES}
-    return ForcePlates(table.path, table.time, vertical, _ground_height(table, vertical))
+    try:
+        forces = {s: np.column_stack([table.column(_column(table, s, "vx")),
+                                      -table.column(_column(table, s, "vz")), vertical[s]])
+                  for s in SIDES}
+    except InputError:
+        forces = None
+    return ForcePlates(table.path, table.time, vertical, _ground_height(table, vertical), forces)
 
 
 def _column(table: Table, side: str, component: str) -> str:

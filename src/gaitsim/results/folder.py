@@ -43,7 +43,7 @@ def _csv(columns: list[np.ndarray], delimiter: str = ",") -> str:
 
 def headers() -> dict[str, list[str]]:
     """Column names of each table."""
-    grf = ["time"] + [f"{f}_{a}" for f in FEET for a in ("Fx", "Fy", "Fz", "COPx", "COPy")]
+    grf = ["time"] + [f"{f}_{a}" for f in FEET for a in ("Fx", "Fy", "Fz", "COPx", "COPy", "Tz")]
     points = ["time"] + [f"{p}_{a}" for p in POINT_NAMES for a in ("Fx", "Fy", "Fz")]
     points += [f"{p}_{a}" for p in POINT_NAMES for a in ("x", "y", "z")]
     return {"states.csv": ["time"] + list(COORDINATES) + [f"{c}_dot" for c in COORDINATES],
@@ -54,9 +54,9 @@ def headers() -> dict[str, list[str]]:
 def rows(result: Result) -> dict[str, list[np.ndarray]]:
     """The columns of each table for the samples of result."""
     n = len(result.t)
-    grf = [result.t]
+    grf, moment = [result.t], result.free_moment
     for i in range(len(FEET)):
-        grf += [result.grf[:, i, :], result.cop[:, i, :]]
+        grf += [result.grf[:, i, :], result.cop[:, i, :], moment[:, i]]
     return {"states.csv": [result.t, result.q, result.qdot], "grf.csv": grf,
             "points.csv": [result.t, result.point_forces.reshape(n, -1),
                            result.point_positions.reshape(n, -1)],
@@ -170,9 +170,11 @@ def _grf_mot(folder: Path, n_rows: int) -> None:
         for block in _blocks(folder / "grf.csv"):
             cols = [block[:, 0]]
             for i in range(len(FEET)):
-                force, cop = block[:, 1 + 5 * i:4 + 5 * i], block[:, 4 + 5 * i:6 + 5 * i]
+                force, cop = block[:, 1 + 6 * i:4 + 6 * i], block[:, 4 + 6 * i:6 + 6 * i]
                 cop = np.nan_to_num(np.column_stack([cop, np.zeros(len(block))]) @ TO_LAB.T)
-                cols += [force @ TO_LAB.T, cop, np.zeros((len(block), 3))]
+                moment = np.zeros((len(block), 3))
+                moment[:, 2] = block[:, 6 + 6 * i]  # ours about z (up)
+                cols += [force @ TO_LAB.T, cop, moment @ TO_LAB.T]
             yield np.column_stack(cols)
     _mot(folder / "grf.mot", "grf", head, n_rows,
          "OpenSim lab axes: X forward, Y up, Z right; N, m, N m", converted())

@@ -93,6 +93,20 @@ class Result:
         cop[fz < COP_MIN_FORCE] = np.nan
         return cop
 
+    @property
+    def free_moment(self) -> np.ndarray:
+        """Each foot's free moment [N m] (n, 2): the vertical moment of its contact forces about
+        the vertical through its centre of pressure, sum((x_i - x_c) Fy_i - (y_i - y_c) Fx_i);
+        0 while the foot has no centre of pressure.  With the centre of pressure it makes the
+        foot's wrench: force, point and a moment about the vertical alone."""
+        p = self.point_positions.reshape(len(self.t), 2, 5, 3)
+        f = self.point_forces.reshape(len(self.t), 2, 5, 3)
+        cop = np.nan_to_num(self.cop)
+        arm = p[..., :2] - cop[:, :, None, :]
+        moment = (arm[..., 0] * f[..., 1] - arm[..., 1] * f[..., 0]).sum(axis=2)
+        moment[np.isnan(self.cop[..., 0])] = 0.0
+        return moment
+
     @staticmethod
     def parameters_of(compiled, params, pattern, settings) -> dict:
         """Everything that decided a run's numbers, as JSON-ready values."""

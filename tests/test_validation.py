@@ -1,0 +1,117 @@
+"""`gaitsim validate`: figures that can be trusted, a refusal with a clear message where there
+is nothing sound to compare, and each foot's free moment in the results."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from gaitsim.analysis.validation import COMPONENTS, against_plates, stance_fraction
+from gaitsim.cli import main
+from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.simulate.result import Result
+
+PLATES = "opensim_subject01_treadmill/subject01_walk1_grf_15s.mot"
+
+
+def _result(positions, forces) -> Result:
+    n = 1
+    zeros = lambda *shape: np.zeros((n, *shape))  # noqa: E731
+    return Result(t=np.zeros(n), q=zeros(21), qdot=zeros(21), qddot=zeros(21),
+                  point_positions=np.asarray(positions, float)[None],
+                  point_forces=np.asarray(forces, float)[None], driving_torques=zeros(15),
+                  supporting_wrench=zeros(6), landmarks=zeros(3, 3), support_weights=zeros(2),
+                  targets=zeros(21), virtual_torques=zeros(15), virtual_wrench=zeros(6))
+
+
+def test_free_moment_by_hand():
+    """Two loaded points of the right foot, 0.2 m apart along x, pushed sideways in opposite
+    directions: a pure twist about the vertical through the centre of pressure."""
+    positions, forces = np.zeros((10, 3)), np.zeros((10, 3))
+    positions[0], positions[1] = (0.1, 0.0, 0.0), (0.3, 0.0, 0.0)
+    forces[0], forces[1] = (0.0, -20.0, 300.0), (0.0, 20.0, 300.0)
+    r = _result(positions, forces)
+    np.testing.assert_allclose(r.cop[0, 0], (0.2, 0.0), atol=1e-15)
+    # (x - xc) Fy - (y - yc) Fx = (-0.1)(-20) + (0.1)(20) = 4 N m
+    assert r.free_moment[0, 0] == pytest.approx(4.0, rel=1e-14)
+    assert r.free_moment[0, 1] == 0.0  # the left foot carries nothing
+
+
+@pytest.fixture(scope="module")
+def walked(tmp_path_factory, compiled):
+    out = tmp_path_factory.mktemp("v") / "walk"
+    assert main(["walk", "--duration", "5", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_grf_mot_holds_the_free_moment(walked):
+    grf = np.genfromtxt(walked / "grf.csv", delimiter=",", names=True)
+    lines = (walked / "grf.mot").read_text().splitlines()
+    start = lines.index("endheader") + 1
+    names = lines[start].split("\t")
+    mot = np.loadtxt(lines[start + 1:], delimiter="\t")
+    np.testing.assert_allclose(mot[:, names.index("ground_torque_r_y")], grf["r_Tz"], rtol=1e-10,
+                               atol=1e-9)
+    assert np.max(np.abs(grf["r_Tz"])) > 0.1
+    assert np.all(mot[:, names.index("ground_torque_r_x")] == 0.0)
+
+
+def test_validate_compares_three_components_against_the_shipped_plates(walked, capsys):
+    assert main(["validate", str(walked), "--skip", "1.0"]) == 0
+    out = capsys.readouterr().out
+    assert "fore-aft" in out and "medio-lateral" in out and "stance" in out
+    doc = json.loads((walked / "grf_validation.json").read_text())
+    assert doc["mass_kg"] == 72.6 and doc["grf"].endswith("subject01_walk1_grf_15s.mot")
+    for foot in ("r", "l"):
+        c = doc["feet"][foot]
+        assert set(c["components"]) == set(COMPONENTS)
+        assert c["components"]["vertical"]["pearson_r"] == c["pearson_r"] > 0.8
+        assert c["components"]["fore_aft"]["pearson_r"] > 0.5
+        peaks = c["components"]["vertical"]["peaks"]["measured"]
+        assert peaks["loading"]["at_percent"] < 50 <= peaks["push_off"]["at_percent"]
+        assert 0.5 < c["stance_fraction"]["measured"] < 0.75
+    assert (walked / "grf_validation.png").is_file()
+
+
+def test_validate_refuses_a_walk_that_did_not_complete(walked, tmp_path, capsys):
+    fell = tmp_path / "fell"
+    shutil.copytree(walked, fell, ignore=shutil.ignore_patterns("grf_validation.*"))
+    doc = json.loads((fell / "summary.json").read_text())
+    doc.update(status="fell", message="fell at t = 3.700 s: the lower trunk fell below 0.55 m")
+    (fell / "summary.json").write_text(json.dumps(doc))
+    assert main(["validate", str(fell)]) == 1
+    assert "did not complete" in capsys.readouterr().err
+    assert not (fell / "grf_validation.json").exists()
+
+
+def test_validate_with_no_stance_to_compare_exits_1_and_writes_nothing(tmp_path, capsys,
+                                                                      compiled):
+    stood = tmp_path / "stand"
+    assert main(["simulate", "--duration", "0.2", "--out", str(stood), "--quiet"]) == 0
+    assert main(["validate", str(stood)]) == 1
+    assert "no complete stance" in capsys.readouterr().err
+    assert not (stood / "grf_validation.json").exists()
+    assert not (stood / "grf_validation.png").exists()
+
+
+def test_validate_needs_the_mass_of_other_plates(walked, trials, capsys):
+    assert main(["validate", str(walked), "--grf", str(trials / PLATES)]) == 2
+    assert "--mass" in capsys.readouterr().err
+
+
+def test_the_measured_stance_fraction_is_subject01s(trials):
+    plates = read_force_plates(trials / PLATES)
+    from gaitsim.analysis.validation import windows
+    fractions = [stance_fraction(windows(plates.time, plates.vertical[f])) for f in "rl"]
+    assert fractions == pytest.approx([0.638, 0.638], abs=0.01)  # README: stance ~64 %
+
+
+def test_a_walk_compared_with_itself_agrees_exactly(trials):
+    plates = read_force_plates(trials / PLATES)
+    forces = {f: plates.forces[f] for f in "rl"}
+    c = against_plates(plates.time, forces, plates, 700.0, 700.0, -np.inf)
+    for foot in "rl":
+        for k in c[foot]["components"].values():
+            assert k["max_difference_percent_of_max"] == 0.0
+            assert k["pearson_r"] == pytest.approx(1.0, abs=1e-12)
