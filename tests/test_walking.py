@@ -156,3 +156,36 @@ def test_fall_is_detected_and_kept(compiled):
     result = walk.run(5.0)
     assert result.status == "fell" and result.message.startswith("fell at t = ")
     assert result.t[-1] < 5.0 and np.isfinite(result.q).all()
+
+
+def _stepping(strike_times, end, rate=1000.0):
+    """A result whose right foot lands at strike_times (support weight rising through 0.5) and
+    whose trunk moves forward at 1 m/s."""
+    t = np.arange(0.0, end, 1.0 / rate)
+    n = len(t)
+    weights = np.zeros((n, 2))
+    for a in strike_times:
+        weights[(t >= a) & (t < a + 0.004), 0] = 1.0
+    q = np.zeros((n, N_Q))
+    q[:, index("lower_trunk_tx")] = t
+    zeros = lambda *shape: np.zeros((n, *shape))  # noqa: E731
+    from gaitsim.simulate.result import Result
+    return Result(t=t, q=q, qdot=zeros(N_Q), qddot=zeros(N_Q), point_positions=zeros(10, 3),
+                  point_forces=zeros(10, 3), driving_torques=zeros(15), supporting_wrench=zeros(6),
+                  landmarks=zeros(3, 3), support_weights=weights, targets=zeros(N_Q),
+                  virtual_torques=zeros(15), virtual_wrench=zeros(6), status="fell",
+                  message="fell at t = 5.100 s")
+
+
+def test_the_summary_after_a_fall_counts_only_the_strides_before_it():
+    """Three strides of 1.2 s, then the feet flicker as the body goes down: strides of 14 ms,
+    which a fallen walk's summary does not count, nor take its speed from."""
+    strikes = [0.1, 1.3, 2.5, 3.7, 3.714, 3.728, 3.742]
+    result = _stepping(strikes, 3.8)
+    pattern = gaitsim.default_pattern()
+    s = summary(result, pattern)
+    assert s["strides"] == 3 and s["stride_times_s"] == pytest.approx([1.2, 1.2, 1.2])
+    assert s["mean_speed_m_per_s"] == pytest.approx(1.0, rel=1e-9)
+    assert len(s["supporting_effort"]["x"]["per_stride_rms"]) == 3
+    complete = summary(replace(result, status="complete"), pattern)
+    assert complete["strides"] == 6  # a complete walk counts what its feet did

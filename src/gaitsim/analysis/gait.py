@@ -13,6 +13,8 @@ from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate.result import Result
 
 ON = 0.5  # support weight at which a foot counts as landed
+STRIDE_RANGE = (0.5, 1.5)  # a stride lasts this many pattern periods; the feet's flicker in a
+# fall makes "strides" of a few ms, which a walk that fell or failed does not count
 X, Y, YAW = index("lower_trunk_tx"), index("lower_trunk_ty"), index("lower_trunk_yaw")
 
 
@@ -42,7 +44,7 @@ class Strides:
     def __init__(self):
         self.strikes: list[float] = []
         self.per_stride_rms: list[np.ndarray] = []
-        self.means: list[tuple[float, np.ndarray]] = []  # first and last complete stride
+        self.means: list[tuple[float, np.ndarray]] = []  # of each complete stride: t, root q
         self.current: _Sums | None = None
         self.ends: list[tuple[float, np.ndarray]] = []   # first and last sample
         self.effort_sq, self.effort_peak, self.n = np.zeros(6), np.zeros(6), 0
@@ -73,27 +75,33 @@ class Strides:
         done = self.current
         if done is not None and done.n:
             self.per_stride_rms.append(np.sqrt(done.support_sq / done.n))
-            mean = (done.t / done.n, done.q / done.n)
-            self.means = [self.means[0] if self.means else mean, mean]
+            self.means.append((done.t / done.n, done.q / done.n))
         self.strikes.append(time)
         self.current = _Sums()
 
     def summary(self, pattern, status: str = "complete", message: str = "") -> dict:
         """The walk's figures: every length in m, angle in degrees, force in N, torque in N m.
         Drift and speed compare the mean of the first and the last complete stride (not the
-        trunk's sway within one); with fewer than two strides, the first and last sample."""
+        trunk's sway within one); with fewer than two strides, the first and last sample.  A
+        walk that fell or failed counts its strides up to the first that is not a stride's
+        length (STRIDE_RANGE): the flicker of the feet in the fall is no stride."""
         strides = np.diff(self.strikes)
+        if status in ("fell", "failed"):
+            low, high = (f * pattern.period for f in STRIDE_RANGE)
+            odd = np.flatnonzero((strides < low) | (strides > high))
+            strides = strides[:odd[0]] if odd.size else strides
+        n = len(strides)
         later = strides[2:]
         duration = self.ends[-1][0] - self.ends[0][0]
-        (t_a, first), (t_b, last) = self.means if len(self.strikes) >= 3 else self.ends
+        (t_a, first), (t_b, last) = (self.means[0], self.means[n - 1]) if n >= 2 else self.ends
         change = last - first
         effort = {c: {"rms": float(np.sqrt(self.effort_sq[i] / self.n)),
                       "peak": float(self.effort_peak[i]),
-                      "per_stride_rms": [float(r[i]) for r in self.per_stride_rms]}
+                      "per_stride_rms": [float(r[i]) for r in self.per_stride_rms[:n]]}
                   for i, c in enumerate(COMPONENTS)}
         return {
             "status": status, "fell": status == "fell", "message": message,
-            "duration_s": float(duration), "strides": int(len(strides)),
+            "duration_s": float(duration), "strides": int(n),
             "stride_times_s": strides.tolist(),
             "stride_time_cv_after_two": float(np.std(later) / np.mean(later)) if len(later) > 1
             else None,
@@ -104,7 +112,6 @@ class Strides:
             "supporting_effort": effort,
             "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
         }
-
 
 def summary(result: Result, pattern) -> dict:
     """:meth:`Strides.summary` of a whole result held in memory."""
