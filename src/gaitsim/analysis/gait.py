@@ -111,6 +111,7 @@ class Strides:
             "lateral_drift_m": float(change[Y]),
             "supporting_effort": effort,
             "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
+            "pattern_ground": getattr(pattern, "provenance", {}).get("ground"),
         }
 
 def summary(result: Result, pattern) -> dict:
@@ -138,4 +139,21 @@ def format_summary(s: dict) -> str:
         lines.append(f"pattern balanced: the lateral centre of pressure it needs in single support "
                      f"is {1000 * b['misfit_rms_after']:.1f} mm RMS off the stance foot's midline "
                      f"(measured pattern: {1000 * b['misfit_rms_before']:.0f} mm)")
+    if s.get("pattern_ground"):
+        lines.append("pattern on this body: " + format_ground(s["pattern_ground"]))
     return "\n".join(lines)
+
+
+def format_ground(g: dict) -> str:
+    """Where the fitted pattern puts the right foot against the ground, in one line."""
+    deep = g["deepest_mm"]
+    line = (f"a foot is down {g['stance_percent']:.1f} % of the stride"
+            + (f" (measured {g['measured_stance_percent']:.1f} %)"
+               if g["measured_stance_percent"] is not None else "")
+            + f"; deepest heel {deep['heel_medial']:.1f} mm, toe {deep['toe']:.1f} mm (static "
+            f"penetration {g['static_mm']:.1f} mm)")
+    if g["at_measured_toe_off_mm"] is not None:
+        toe = g["at_measured_toe_off_mm"]["toe"]
+        line += (f"; at the measured toe-off the toe is {abs(toe):.1f} mm "
+                 f"{'deep' if toe > 0 else 'above the ground'}")
+    return line

@@ -1,17 +1,20 @@
 """`gaitsim fit MOTION [--grf GRF]`: fit a gait pattern to a measured walking trial.
 
-Writes the pattern (JSON) and, with --report-dir, the residual table (CSV) and the Fig. 6-like
-plot (PNG); prints the residual table.  Bad input is reported with its file and line or column
+Writes the pattern (JSON) and, with --report-dir, the residual table (CSV), the Fig. 6-like
+plot (PNG) and where the pattern puts the feet of the built-in body against the ground
+(walking/ground.py, JSON); prints the residual table.  Bad input is reported with its file and line or column
 and exit status 2, and then nothing is written.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
-from gaitsim.common.atomic import write_png
+from gaitsim.analysis.gait import format_ground
+from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_file, check_folder, claim_folder, json_format
 from gaitsim.patterns import report
@@ -19,9 +22,11 @@ from gaitsim.patterns.fit import DEFAULT_HARMONICS
 from gaitsim.patterns.pattern import FORMAT
 from gaitsim.patterns.trial import fit_trial
 from gaitsim.viz import residuals
+from gaitsim.walk import Walk
 
 RESIDUALS_CSV = "pattern_residuals.csv"
 RESIDUALS_PNG = "pattern_residuals.png"
+GROUND_JSON = "pattern_ground.json"
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -56,9 +61,11 @@ def run(args: argparse.Namespace) -> int:
     except InputError as exc:
         print(f"gaitsim fit: error: {exc}", file=sys.stderr)
         return 2
+    if fig is not None:  # claimed first: the pattern file may be in it
+        inside = (out.name,) if out.resolve().parent == folder.resolve() else ()
+        claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG, GROUND_JSON, *inside), "--report-dir")
     trial.pattern.to_json(out)
     if fig is not None:
-        claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG), "--report-dir")
         report.write_csv(rows, folder / RESIDUALS_CSV)
         write_png(fig, folder / RESIDUALS_PNG)
     belt = trial.pattern.provenance["belt_speed"]
@@ -66,6 +73,11 @@ def run(args: argparse.Namespace) -> int:
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "
           f"({belt['how']})")
     print(report.format_table(rows))
+    if folder is not None:  # the pattern on the built-in body: where it puts the feet
+        walk = Walk(pattern=trial.pattern)
+        ground = walk.pattern.provenance["ground"]
+        write_text(folder / GROUND_JSON, json.dumps(ground, indent=1, sort_keys=True) + "\n")
+        print(f"on the built-in body ({walk.subject.height:g} m): " + format_ground(ground))
     print(f"wrote {out}")
     return 0
 

@@ -14,6 +14,7 @@ from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import half_stride_later
 from gaitsim.walking.balance import balance_sway
 from gaitsim.walking.footprints import contact_heights, feet_down, heights_along
+from gaitsim.walking.ground import ground_report
 from gaitsim.walking.start import TZ, static_penetration
 
 STANCE_HEIGHT = 0.02  # m: a foot this close to its lowest point is levelled as in stance
@@ -30,7 +31,8 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     centre of pressure the motion needs in single support lies under the stance foot
     (balance.py; the report goes into the provenance under "balance").  Measured trunk heights
     belong to another person's legs: the height is shifted so that, on average over a stride,
-    the lowest contact point has the static penetration.
+    the lowest contact point has the static penetration.  Where the result puts the feet against
+    the ground goes into the provenance under "ground" (ground.py).
     """
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
     heights = contact_heights(model)
@@ -43,7 +45,10 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     coefficients = fitted.coefficients.copy()
     lowest = heights_along(heights, fitted.value(t)).min(axis=1)
     coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
-    return GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
+    placed = GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
+    ground = ground_report(placed, model, static_penetration(model, k))
+    return GaitPattern(pattern.period, coefficients,
+                       {**fitted.provenance, "ground": asdict(ground)}, fitted.residuals)
 
 
 def _levelled(pattern: GaitPattern, heights: ca.Function, t: np.ndarray) -> GaitPattern:

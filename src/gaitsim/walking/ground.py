@@ -1,0 +1,66 @@
+"""Where a fitted pattern puts the feet against the ground: how deep each contact point goes, how
+long it is down, and how deep it still is when the pattern lifts the foot.
+
+A pattern measured on another person's skeleton drives our rigid foot into the floor or lifts
+it early; these figures say where and by how much (positive depth: below the ground), for the
+right foot (the left one is the same half a stride later).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gaitsim.body.subject import CONTACT_POINTS
+from gaitsim.dynamics import Model
+from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.walking.footprints import contact_heights, heights_along
+
+SAMPLES = 400  # per stride
+
+
+@dataclass(frozen=True)
+class Ground:
+    """The right foot's contact points over a stride of the fitted pattern: each point's
+    greatest depth [mm] and the share of the stride it is down [%]; the share of the stride
+    the foot has any point down (its kinematic stance) [%] and the measured stance [%] (from the
+    pattern's gait events, None without them); each point's depth at the measured toe-off [mm]
+    (negative: the pattern has lifted it already); and the static penetration the fit aims at."""
+
+    deepest_mm: dict[str, float]
+    down_percent: dict[str, float]
+    stance_percent: float
+    measured_stance_percent: float | None
+    at_measured_toe_off_mm: dict[str, float] | None
+    static_mm: float
+
+
+def ground_report(pattern: GaitPattern, model: Model, static_penetration: float) -> Ground:
+    """The figures of :class:`Ground` for the pattern on this model (static_penetration in m)."""
+    t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
+    heights = contact_heights(model)
+    depth = -heights_along(heights, pattern.value(t))[:, :len(CONTACT_POINTS)]
+    down = depth > 0.0
+    measured = measured_stance(pattern.provenance.get("events", {}), pattern.period)
+    at_toe_off = None
+    if measured is not None:
+        q = pattern.value(np.array([measured * pattern.period]))
+        at_toe_off = {p: float(-1000 * z) for p, z in
+                      zip(CONTACT_POINTS, heights_along(heights, q)[0, :len(CONTACT_POINTS)])}
+    return Ground(deepest_mm={p: float(1000 * depth[:, i].max())
+                              for i, p in enumerate(CONTACT_POINTS)},
+                  down_percent={p: float(100 * down[:, i].mean())
+                                for i, p in enumerate(CONTACT_POINTS)},
+                  stance_percent=float(100 * down.any(axis=1).mean()),
+                  measured_stance_percent=None if measured is None else 100 * measured,
+                  at_measured_toe_off_mm=at_toe_off, static_mm=1000 * static_penetration)
+
+
+def measured_stance(events: dict, period: float) -> float | None:
+    """The right foot's mean stance [share of the stride]: each toe-off after a heel strike,
+    within one stride of it; None without such pairs."""
+    strikes, offs = events.get("heel_strikes_r", []), events.get("toe_offs_r", [])
+    spans = [min(o for o in offs if o > h) - h for h in strikes if any(o > h for o in offs)]
+    spans = [s for s in spans if s < period]
+    return float(np.mean(spans) / period) if spans else None

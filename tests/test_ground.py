@@ -1,0 +1,38 @@
+"""Where a fitted pattern puts the feet against the ground (walking/ground.py)."""
+
+import numpy as np
+import pytest
+
+import gaitsim
+from gaitsim.walking.footprints import contact_heights, heights_along
+from gaitsim.walking.ground import measured_stance
+from gaitsim.walking.start import static_penetration
+
+
+def test_the_measured_stance_of_subject01_by_hand():
+    """README events: right heel strikes 0.618, 1.853, 3.078 s, toe-offs 1.410, 2.635, 3.842 s;
+    stride 1.2233 s: stances 0.792, 0.782, 0.764 s, 63.7 % of the stride."""
+    events = gaitsim.default_pattern().provenance["events"]
+    spans = [1.4099968694 - 0.6183319605, 2.6349941496 - 1.8533292185,
+             3.8416581372 - 3.0783264987]
+    assert measured_stance(events, 1.2233306172) == pytest.approx(np.mean(spans) / 1.2233306172,
+                                                                  rel=1e-12)
+    assert measured_stance({}, 1.2) is None
+
+
+def test_the_report_of_the_default_pattern_on_the_default_body(compiled):
+    walk = gaitsim.Walk()
+    g = walk.pattern.provenance["ground"]
+    q = walk.pattern.value(np.linspace(0.0, walk.pattern.period, 400, endpoint=False))
+    depth = -heights_along(contact_heights(walk.model), q)[:, :5]
+    assert g["deepest_mm"]["toe"] == pytest.approx(1000 * depth[:, 4].max(), rel=1e-12)
+    assert g["stance_percent"] == pytest.approx(100 * (depth > 0).any(axis=1).mean())
+    # the fit lowers the body so that the lowest point has the static penetration on average
+    # over its 200 samples of a stride
+    q200 = walk.pattern.value(np.linspace(0.0, walk.pattern.period, 200, endpoint=False))
+    lowest = -heights_along(contact_heights(walk.model), q200).min(axis=1)
+    assert lowest.mean() == pytest.approx(static_penetration(walk.model, 1.5e4), rel=1e-6)
+    assert g["static_mm"] == pytest.approx(1000 * static_penetration(walk.model, 1.5e4))
+    assert g["measured_stance_percent"] == pytest.approx(63.7, abs=0.1)
+    assert g["stance_percent"] < g["measured_stance_percent"]  # our rigid foot lifts early
+    assert g["at_measured_toe_off_mm"]["toe"] < 0.0
