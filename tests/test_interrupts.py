@@ -55,6 +55,16 @@ def test_a_signal_ends_the_walk_as_interrupted_with_its_results(tmp_path, compil
 
 
 def test_ctrl_c_in_a_library_call_keeps_the_samples(compiled):
+    """Under Python's own SIGINT handler (a shell that starts a job in the background makes it
+    ignore SIGINT instead, and then the run leaves it so)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _interrupted_library_walk()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _interrupted_library_walk():
     walk = gaitsim.Walk()
     walk.x0  # noqa: B018 (fit the pattern before the clock starts)
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))

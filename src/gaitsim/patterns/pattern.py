@@ -226,7 +226,11 @@ def _check(period, coefficients: np.ndarray, provenance, residuals) -> None:
 
 def _plausible(period: float, coefficients: np.ndarray) -> None:
     """Refuse a motion no person makes over one stride (the limits at the top)."""
-    q = fourier_targets(np.linspace(0.0, period, 64, endpoint=False), period, coefficients)[0]
+    with np.errstate(over="ignore", invalid="ignore"):
+        q = fourier_targets(np.linspace(0.0, period, 64, endpoint=False), period, coefficients)[0]
+    if not np.all(np.isfinite(q)):
+        raise InputError("coefficients too large for a person's motion (the series overflows)",
+                         where="key 'coefficients'")
     first = q - q[:1]
     speed = coefficients[COORDINATES.index("lower_trunk_tx"), 1]
     checks = [(np.abs(q[:, 6:]), JOINT_LIMIT, "rad", 6), (np.abs(q[:, 4:6]), TILT_LIMIT, "rad", 4),
