@@ -19,6 +19,7 @@ from typing import Iterable
 from gaitsim.analysis.gait import Strides, summary
 from gaitsim.body.subject import Subject, load_subject, scale_subject
 from gaitsim.common.physics import GRAVITY
+from gaitsim.control.push import Push
 from gaitsim.dynamics import CompiledModel, Model, ModelParameters, compile_model
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.pattern import GaitPattern
@@ -89,27 +90,29 @@ class Walk:
         """The initial state: the pattern's pose and rates at t = 0, on the ground."""
         return initial_state(self.pattern, self.model, self.params.contact.k)
 
-    def runner(self, settings: IntegratorSettings = IntegratorSettings()) -> Run:
+    def runner(self, settings: IntegratorSettings = IntegratorSettings(),
+               pushes: tuple[Push, ...] = ()) -> Run:
         """A Run of this walk, to be consumed chunk by chunk."""
-        return Run(self.compiled, self.x0, self.params, self.pattern, settings, stop=self.fall)
+        return Run(self.compiled, self.x0, self.params, self.pattern, settings, stop=self.fall,
+                   pushes=pushes)
 
     def run(self, duration: float = 10.0, settings: IntegratorSettings = IntegratorSettings(),
-            progress: bool = False) -> WalkResult:
-        """Walk ``duration`` seconds, every sample in memory."""
+            progress: bool = False, pushes: tuple[Push, ...] = ()) -> WalkResult:
+        """Walk ``duration`` seconds, every sample in memory; ``pushes`` act on the trunk."""
         result = simulate(self.compiled, self.x0, self.params, self.pattern, duration, settings,
-                          progress=progress, stop=self.fall)
+                          progress=progress, stop=self.fall, pushes=pushes)
         return WalkResult(**vars(result), pattern=self.pattern, biomod=self.model.biomod,
                           weight=self.weight)
 
     def run_to(self, folder: str | Path | ResultsFolder, duration: float = 10.0,
-               settings: IntegratorSettings = IntegratorSettings(),
-               progress: bool = False) -> tuple[Run, dict]:
+               settings: IntegratorSettings = IntegratorSettings(), progress: bool = False,
+               pushes: tuple[Push, ...] = ()) -> tuple[Run, dict]:
         """Walk into a results folder as it goes (bounded memory, results/folder.py); the
         folder is checked before anything is compiled.  Returns the run (its status, message,
         solver counters) and the walk's summary."""
         if not isinstance(folder, ResultsFolder):
             folder = ResultsFolder(folder, FIGURES)
-        run, strides, walked = self.runner(settings), Strides(), {}
+        run, strides, walked = self.runner(settings, pushes), Strides(), {}
 
         def extra() -> dict:
             walked.update(strides.summary(self.pattern, run.status, run.message))

@@ -6,6 +6,7 @@ import math
 
 from gaitsim.body.subject import BOUNDS, Subject, load_subject, scale_subject
 from gaitsim.common.errors import InputError
+from gaitsim.control.push import Push
 from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate import IntegratorSettings
 
@@ -69,3 +70,18 @@ def support(text: str | None) -> list[str] | None:
             raise InputError(f"unknown component {name!r} (expected {', '.join(COMPONENTS)} or "
                              "none)", where="--support")
     return names
+
+
+def push(text: str) -> Push:
+    """--push START,DURATION,FX,FY,FZ (s, s, N in the world's axes) -> a Push."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 5:
+        raise InputError(f"expected START,DURATION,FX,FY,FZ (s, s, N), got {text!r}",
+                         where="--push")
+    try:
+        return Push(*values)
+    except InputError as err:
+        raise InputError(f"{err.where}: {err.reason}", where="--push") from None

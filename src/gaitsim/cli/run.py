@@ -28,6 +28,9 @@ def add_parsers(sub) -> None:
     walk.add_argument("--out", help="results folder (default results/walk)")
     walk.add_argument("--support", help="the supporting components applied from outside, e.g. "
                       "x,y,z,yaw,pitch,roll, or none (default: none)")
+    walk.add_argument("--push", action="append", default=[], metavar="START,DURATION,FX,FY,FZ",
+                      help="push the lower trunk: from START for DURATION [s] with the force "
+                      "(FX forward, FY left, FZ up) [N] at the hip-centre midpoint; repeatable")
     walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
                       "without the trunk sway correction that centres the needed COP")
     options.add_integrator(walk)
@@ -45,10 +48,11 @@ def add_parsers(sub) -> None:
 
 def walk_command(args) -> int:
     settings, duration = options.settings(args), options.duration(args.duration)
+    pushes = tuple(options.push(text) for text in args.push)
     walk = Walk(options.subject(args), args.pattern, support=options.support(args.support),
                 balance=not args.no_balance)
     folder = ResultsFolder(args.out or "results/walk", FIGURES, "--out")
-    run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet)
+    run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
     return report("walk", run, folder)
 

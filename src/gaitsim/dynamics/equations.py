@@ -103,7 +103,8 @@ class Model:
         law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
         virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
-        tau = ca.vertcat(support, drive + virtual)
+        pushed = support + ca.vertcat(b["push"], ca.DM.zeros(3))  # world forces on the trunk
+        tau = ca.vertcat(pushed, drive + virtual)
         for i in range(N_POINTS):
             tau += jac[i].T @ forces[:, i]
         qddot = self.biorbd.ForwardDynamics(q, qdot, tau).to_mx()

@@ -34,8 +34,10 @@ class ModelParameters:
     contact_on: bool = True
 
 
-def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0) -> np.ndarray:
-    """The parameter vector p of the compiled right-hand side."""
+def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
+                    push=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """The parameter vector p of the compiled right-hand side (push: the force [N] pushing
+    the lower trunk, control/push.py)."""
     coefficients = np.asarray(pattern.coefficients, dtype=float)
     n = (coefficients.shape[1] - 2) // 2
     if coefficients.shape != (N_Q, 2 + 2 * n) or n > N_HARMONICS_MAX:
@@ -48,6 +50,6 @@ def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0) 
         kappa=params.driving.kappa(), nu=params.driving.nu(), psi=params.support.psi(),
         eta=params.support.eta(), support_on=params.support.switches(),
         virtual_on=params.support.virtual_switches(),
-        stabilisers=params.stabilisers.as_list(), t0=t0,
+        stabilisers=params.stabilisers.as_list(), push=push, t0=t0,
         period=pattern.period, pattern=padded.ravel())
 

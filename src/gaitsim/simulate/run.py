@@ -17,6 +17,7 @@ from tqdm import tqdm
 
 from gaitsim.common import interrupts
 from gaitsim.common.errors import InputError
+from gaitsim.control.push import changes, force_at
 from gaitsim.dynamics import LAYOUT, CompiledModel, ModelParameters, pack_parameters
 from gaitsim.dynamics.parameters import Pattern
 from gaitsim.simulate.result import Result
@@ -27,7 +28,8 @@ Stop = Callable[[np.ndarray, np.ndarray, dict], "tuple[int, str, str] | None"]
 
 
 class Run:
-    """One integration from state x0 at time t_start, delivered chunk after chunk.
+    """One integration from state x0 at time t_start, delivered chunk after chunk; ``pushes``
+    (control/push.py) act on the lower trunk, their starts and ends on the sample grid.
 
     ``stop(t, x, outputs)`` sees each finished chunk and may end the run (a fall, say) by
     returning (index of the last sample to keep, status, message).  After :meth:`chunks` is
@@ -39,12 +41,14 @@ class Run:
 
     def __init__(self, compiled: CompiledModel, x0: np.ndarray, params: ModelParameters,
                  pattern: Pattern, settings: IntegratorSettings = IntegratorSettings(), *,
-                 t_start: float = 0.0, stop: Stop | None = None):
+                 t_start: float = 0.0, stop: Stop | None = None, pushes: tuple = ()):
         self.compiled, self.params, self.pattern, self.settings = (compiled, params, pattern,
                                                                    settings)
         self.x0, self.t_start, self.stop = np.asarray(x0, dtype=float), float(t_start), stop
+        self.pushes = tuple(pushes)
         self.p = pack_parameters(params, pattern, 0.0)
-        self.parameters = Result.parameters_of(compiled, params, pattern, settings)
+        self.parameters = {**Result.parameters_of(compiled, params, pattern, settings),
+                           "pushes": [vars(p) for p in self.pushes]}
         self.status, self.message, self.signal = "running", "", None
         self.solver_stats = dict.fromkeys(STAT_KEYS, 0)
         self.wall_seconds = 0.0
@@ -55,9 +59,10 @@ class Run:
             raise InputError(f"must be a positive number of seconds, got {duration!r}",
                              where="duration")
         dt = 1.0 / self.settings.sample_rate
-        first = np.array([self.t_start])
+        first, p0 = np.array([self.t_start]), self.p.copy()
+        p0[LAYOUT.slices()["push"]] = force_at(self.pushes, self.t_start)
         yield self._chunk(first, self.x0[None, :], self.compiled.evaluate_outputs(
-            first, self.x0[None, :], self.p))
+            first, self.x0[None, :], p0))
         self.status = "complete"
         bar = tqdm(total=round(duration, 6), unit="s", disable=not progress, file=sys.stderr,
                    bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}]")
@@ -69,15 +74,18 @@ class Run:
 
     def _integrate(self, n_samples: int, dt: float, bar, requested) -> Iterator[Result]:
         per_chunk = max(1, int(round(self.settings.chunk / dt)))
-        p_chunk, t0_slot = self.p.copy(), LAYOUT.slices()["t0"]
+        slots = LAYOUT.slices()
+        p_chunk, p_out = self.p.copy(), self.p.copy()  # p_out: t0 = 0, for absolute times
         t0, x_end, done = self.t_start, self.x0, 0
+        breaks = [round((b - self.t_start) / dt) for b in changes(self.pushes)]
         while done < n_samples and self.status == "complete":
             if requested():
                 self._interrupted(requested(), t0)
                 return
             start = time.perf_counter()
-            take = min(per_chunk, n_samples - done)
-            p_chunk[t0_slot] = t0
+            take = min([per_chunk, n_samples - done] + [b - done for b in breaks if b > done])
+            p_chunk[slots["t0"]] = t0
+            p_chunk[slots["push"]] = p_out[slots["push"]] = force_at(self.pushes, t0)
             x, counted, failure = integrate_chunk(self.compiled, x_end, p_chunk, take, dt,
                                                   self.settings)
             self.solver_stats = {k: self.solver_stats[k] + counted[k] for k in STAT_KEYS}
@@ -87,7 +95,7 @@ class Run:
                     self.wall_seconds += time.perf_counter() - start
                     return
             t = t0 + dt * np.arange(1, take + 1)
-            out = self.compiled.evaluate_outputs(t, x, self.p)
+            out = self.compiled.evaluate_outputs(t, x, p_out)
             ended = self.stop(t, x, out) if self.stop else None
             if ended:  # a fall in a failed chunk's samples is the better explanation
                 keep, self.status, self.message = ended
@@ -113,9 +121,10 @@ class Run:
 
 def simulate(compiled: CompiledModel, x0: np.ndarray, params: ModelParameters, pattern: Pattern,
              duration: float, settings: IntegratorSettings = IntegratorSettings(), *,
-             t_start: float = 0.0, progress: bool = True, stop: Stop | None = None) -> Result:
+             t_start: float = 0.0, progress: bool = True, stop: Stop | None = None,
+             pushes: tuple = ()) -> Result:
     """Integrate from state x0 at time t_start for ``duration`` seconds, all in memory (a
     :class:`Run` whose chunks are joined; see there for ``stop`` and interruptions)."""
-    run = Run(compiled, x0, params, pattern, settings, t_start=t_start, stop=stop)
+    run = Run(compiled, x0, params, pattern, settings, t_start=t_start, stop=stop, pushes=pushes)
     parts = list(run.chunks(duration, progress))
     return Result.joined(parts, **run.info())
