@@ -1,5 +1,6 @@
 """Every script in examples/ runs as a user would run it, and does what it says."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -18,6 +19,11 @@ def test_example_runs(script, tmp_path, compiled):
     assert done.returncode == 0, done.stderr
     assert "Traceback" not in done.stderr
     assert done.stdout.strip()
+    if script.stem == "scripted_walk":  # 10 s on the built-in subject scaled to 1.60 m 55 kg
+        doc = json.loads((tmp_path / "results" / "scripted_walk" / "summary.json").read_text())
+        assert doc["status"] == "complete" and doc["t_end"] == 10.0
+        assert doc["parameters"]["subject"]["height"] == 1.6
+        assert doc["parameters"]["subject"]["mass"] == 55.0
 
 
 def test_the_scripted_walk_is_ten_lines_with_no_private_import():
@@ -25,14 +31,3 @@ def test_the_scripted_walk_is_ten_lines_with_no_private_import():
     code = [line for line in text.split('"""', 2)[2].splitlines() if line.strip()]
     assert len(code) <= 10
     assert all("._" not in line and " _" not in line for line in code if "import" in line)
-
-
-def test_scripted_walk_walks_10_s_scaled(tmp_path, compiled):
-    script = REPO / "examples" / "scripted_walk.py"
-    subprocess.run([sys.executable, str(script)], cwd=tmp_path, check=True, capture_output=True)
-    import json
-
-    doc = json.loads((tmp_path / "results" / "scripted_walk" / "summary.json").read_text())
-    assert doc["status"] == "complete" and doc["t_end"] == 10.0
-    assert doc["parameters"]["subject"]["height"] == 1.6
-    assert doc["parameters"]["subject"]["mass"] == 55.0

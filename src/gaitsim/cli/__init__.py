@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gaitsim.cli import fit, run, tools
+from gaitsim.cli import fit, robust, run, tools
 from gaitsim.common import interrupts
 from gaitsim.common.errors import InputError
 
@@ -18,6 +18,7 @@ def parser() -> argparse.ArgumentParser:
     run.add_parsers(sub)
     fit.add_parser(sub)
     tools.add_parsers(sub)
+    robust.add_parser(sub)
     return top
 
 

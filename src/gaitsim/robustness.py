@@ -1,0 +1,97 @@
+"""`gaitsim robustness`: the largest push a walk survives, per direction and phase of the stride.
+
+Each push lasts ``push_duration`` and starts at a phase of the walk's fourth stride (after the
+start's transient); its impulse is found by bisection between 0 and ``max_impulse``: a walk
+survives when it completes ``duration`` seconds without falling.  Cells run in parallel, one
+process per core, each walk made once per process.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+from dataclasses import dataclass
+from multiprocessing import get_context
+
+from gaitsim.common.parameters import check, param
+from gaitsim.control.push import Push
+from gaitsim.walk import Walk
+
+DIRECTIONS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
+              "right": (0.0, -1.0)}
+START_STRIDE = 3  # pushes land in the fourth stride
+
+_worker: dict = {}
+
+
+@dataclass(frozen=True)
+class RobustnessSettings:
+    """How the pushes are searched."""
+
+    duration: float = param(8.0, "s", 1.0, 600.0, "each walk; surviving is completing it")
+    push_duration: float = param(0.1, "s", 1e-3, 1.0, "how long each push lasts")
+    max_impulse: float = param(60.0, "N s", 0.1, 1000.0, "the largest impulse tried")
+    bisections: int = param(6, "1", 1, 20, "halvings of the impulse interval (resolution "
+                            "max_impulse / 2**bisections)")
+    directions: tuple = tuple(DIRECTIONS)
+    phases: tuple = (0.0, 0.25, 0.5, 0.75)  # shares of the stride at which a push starts
+
+    def __post_init__(self):
+        check(self, "robustness.")
+
+
+def _setup(subject, height, mass) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent's to handle
+    walk = Walk(subject, height=height, mass=mass)
+    walk.x0  # noqa: B018 (compile and fit once per process)
+    _worker["walk"] = walk
+
+
+def _walk_with(impulse: float, direction: str, phase: float, s: RobustnessSettings):
+    walk: Walk = _worker["walk"]
+    start = round((START_STRIDE + phase) * walk.pattern.period, 3)
+    dx, dy = DIRECTIONS[direction]
+    force = impulse / s.push_duration
+    result = walk.run(s.duration, pushes=(Push(start, s.push_duration, fx=dx * force,
+                                                fy=dy * force),))
+    return result.status == "complete", start, result.message
+
+
+def cell(task) -> dict:
+    """The bisection of one direction and phase."""
+    direction, phase, s = task
+    survived, failed, how = 0.0, None, ""
+    low, high = 0.0, s.max_impulse
+    ok, start, message = _walk_with(high, direction, phase, s)
+    if ok:
+        survived = high
+    else:
+        failed, how = high, message
+        for _ in range(s.bisections):
+            middle = 0.5 * (low + high)
+            ok, _, message = _walk_with(middle, direction, phase, s)
+            if ok:
+                low = survived = middle
+            else:
+                high = failed = middle
+                how = message
+    return {"direction": direction, "phase": phase, "push_start_s": start,
+            "survived_n_s": survived, "fell_n_s": failed, "how_it_fell": how}
+
+
+def robustness(subject=None, height=None, mass=None, settings=RobustnessSettings(),
+               workers: int | None = None, log=sys.stderr) -> dict:
+    """Every cell of directions x phases, in parallel; progress on ``log``."""
+    Walk(subject, height=height, mass=mass).compiled  # noqa: B018 (build the cache first)
+    tasks = [(d, p, settings) for d in settings.directions for p in settings.phases]
+    workers = workers or os.cpu_count() or 1
+    cells, start = [], time.perf_counter()
+    with get_context("spawn").Pool(workers, _setup, (subject, height, mass)) as pool:
+        for done in pool.imap(cell, tasks):
+            cells.append(done)
+            print(f"{len(cells)}/{len(tasks)} {done['direction']} at {100 * done['phase']:.0f} "
+                  f"% of the stride: survives {done['survived_n_s']:.1f} N s "
+                  f"({time.perf_counter() - start:.0f} s)", file=log)
+    return {"format": "gaitsim-robustness/1", "settings": vars(settings), "cells": cells}
