@@ -81,8 +81,7 @@ BAD_MOTIONS = {
                      "time does not increase", "line 40, column 'time'"),
     "time goes back": (lambda ls: set_field(ls, 41, "time", "0.6"), "time does not increase",
                        "line 41, column 'time'"),
-    "less than a cycle": (lambda ls: shorter(ls, 1.5), "fewer samples than one gait cycle",
-                          "lines 12-"),
+    "less than a step": (lambda ls: shorter(ls, 1.0), "less than one step", "lines 12-"),
 }
 
 

@@ -153,12 +153,24 @@ def test_overground_trial_fits_without_forces_too(trials, fitted):
     assert np.max(without.value(t * without.period)[:, knee]) > 55 * DEG
 
 
-def test_rajagopal_rra_file_holds_less_than_one_cycle(trials):
-    """0.45-1.8 s holds heel strikes left 0.8365 s and right 1.412 s only (README)."""
-    with pytest.raises(InputError) as err:
-        fit_trial(trials / OVERGROUND / "walk_rra_coordinates.sto",
-                  trials / OVERGROUND / "grf_walk.mot")
-    assert "fewer samples than one gait cycle" in err.value.reason
+def test_a_pattern_from_one_step(trials):
+    """The Rajagopal RRA file (0.45-1.8 s) holds one step only: left heel strike 0.8365 s, right
+    1.412 s (README).  The left-right symmetry gives the other half of the stride: the pattern
+    lies within 1.5 deg RMS of the one fitted to the IK file's full stride, at hip, knee and
+    ankle."""
+    one = fit_trial(trials / OVERGROUND / "walk_rra_coordinates.sto",
+                    trials / OVERGROUND / "grf_walk.mot")
+    full = fit_trial(trials / OVERGROUND / "walk_ik_coordinates.mot",
+                     trials / OVERGROUND / "grf_walk.mot")
+    assert one.clock.strides == 0.5 and full.clock.strides >= 1.0
+    assert one.pattern.period == pytest.approx(2 * (1.412 - 0.8365), abs=2e-3)
+    phase = np.linspace(0.0, 1.0, 200, endpoint=False)
+    a = one.pattern.value(phase * one.pattern.period)
+    b = full.pattern.value(phase * full.pattern.period)
+    for joint in ("hip_flexion", "knee_flexion", "ankle_dorsiflexion"):
+        for side in ("r", "l"):
+            i = COORDINATES.index(f"{joint}_{side}")
+            assert np.sqrt(np.mean((a[:, i] - b[:, i]) ** 2)) < 1.5 * DEG, (joint, side)
 
 
 def test_the_shipped_default_pattern_regenerates_unchanged(trials, tmp_path):

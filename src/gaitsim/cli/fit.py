@@ -69,7 +69,9 @@ def run(args: argparse.Namespace) -> int:
         report.write_csv(rows, folder / RESIDUALS_CSV)
         write_png(fig, folder / RESIDUALS_PNG)
     belt = trial.pattern.provenance["belt_speed"]
-    print(f"stride {trial.pattern.period:.4f} s, {trial.clock.strides:g} strides fitted, "
+    steps = len(trial.clock.strikes) - 1
+    print(f"stride {trial.pattern.period:.4f} s, {steps} step{'s' * (steps != 1)} "
+          f"({trial.clock.strides:g} strides) fitted, "
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "
           f"({belt['how']})")
     print(report.format_table(rows))

@@ -1,8 +1,8 @@
 """Pattern time: measured time warped so that every step takes exactly half a stride.
 
 The gait cycle is cut at heel strikes.  In pattern time s the k-th right heel strike falls at
-s = k T and the left ones half-way between, T being the mean stride period; between strikes s is
-linear in measured time.  All coordinates share this one clock, so the trunk's pattern stays in
+s = k T and the left ones half-way between, T being the mean stride period (twice the mean
+step); between strikes s is linear in measured time.  All coordinates share this one clock, so the trunk's pattern stays in
 step with the legs' and one leg's pattern is the other's shifted by T/2.
 """
 
@@ -43,7 +43,9 @@ class Clock:
 
 
 def clock_from_events(events: Events, kin: Kinematics) -> Clock:
-    """The longest run of alternating heel strikes inside the motion; at least one stride."""
+    """The longest run of alternating heel strikes inside the motion; at least one step (heel
+    strike of one foot to heel strike of the other): the left-right symmetry of the pattern
+    gives the other half of the stride."""
     t0, t1 = kin.time[0], kin.time[-1]
     marks = sorted((float(t), side) for side, times in events.heel_strikes.items()
                    for t in times if t0 <= t <= t1)
@@ -52,11 +54,11 @@ def clock_from_events(events: Events, kin: Kinematics) -> Clock:
         run = run + [mark] if run and run[-1][1] != mark[1] else [mark]
         runs.append(run)
     best = max(runs, key=len, default=[])
-    if len(best) < 3:
+    if len(best) < 2:
         found = ", ".join(f"{t:.3f} s ({s})" for t, s in marks) or "none"
-        raise InputError(f"fewer samples than one gait cycle: {t0:g}-{t1:g} s holds heel "
-                         f"strikes {found} ({events.source}); a stride needs three alternating "
-                         "ones", file=kin.path, where=kin.rows)
+        raise InputError(f"less than one step: {t0:g}-{t1:g} s holds heel strikes {found} "
+                         f"({events.source}); a step needs two alternating ones",
+                         file=kin.path, where=kin.rows)
     strikes = np.array([t for t, _ in best])
     period = 2.0 * (strikes[-1] - strikes[0]) / (len(strikes) - 1)
     return Clock(strikes, best[0][1], float(period))
