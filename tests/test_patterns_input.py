@@ -66,9 +66,6 @@ BAD_MOTIONS = {
     "no endheader": (lambda ls: [x for x in ls if x != "endheader"], "endheader", "line "),
     "bad inDegrees": (lambda ls: [x.replace("=yes", "=maybe") for x in ls], "inDegrees",
                       "line 5"),
-    "wrong row count": (lambda ls: [x.replace("nRows=211", "nRows=300") for x in ls],
-                        "states 300 data rows but the file holds 211",
-                        "line 3"),
     "missing column": (lambda ls: drop_column(ls, "knee_angle_r"), "missing column 'knee_angle_r'",
                        f"line {NAMES_LINE}"),
     "NaN": (lambda ls: set_field(ls, 20, "hip_flexion_r", "nan"), "not a finite number",
@@ -188,3 +185,20 @@ def test_bad_output_places_are_refused(tmp_path, trials):
     assert run(parse(motion, "--out", str(tmp_path / "p.json"), "--report-dir",
                      str(tmp_path / "file"))) == 2
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+def test_a_wrong_row_count_is_read_by_the_contents_with_a_warning(tmp_path, trials, capsys):
+    """nRows says 300, the file holds 211 complete rows: fitted, with a warning naming the file
+    and line; the same file with its last row cut is refused."""
+    lines = (trials / IK).read_text().splitlines()
+    wrong = tmp_path / "wrong.mot"
+    wrong.write_text("\n".join(x.replace("nRows=211", "nRows=300") for x in lines) + "\n")
+    out = tmp_path / "p.json"
+    assert run(parse(str(wrong), "--out", str(out))) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {wrong}: line 3: the header states 300 data rows" in err
+    assert out.exists()
+    cut = tmp_path / "cut.mot"
+    cut.write_text("\n".join(lines[:-1] + [lines[-1][:40]]) + "\n")
+    (tmp_path / "c").mkdir()
+    _assert_exit_2_and_nothing_written(tmp_path / "c", cut)

@@ -69,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
         report.write_csv(rows, folder / RESIDUALS_CSV)
         write_png(fig, folder / RESIDUALS_PNG)
     belt = trial.pattern.provenance["belt_speed"]
+    for warning in trial.warnings:
+        print(f"gaitsim fit: warning: {warning}", file=sys.stderr)
     steps = len(trial.clock.strikes) - 1
     print(f"stride {trial.pattern.period:.4f} s, {steps} step{'s' * (steps != 1)} "
           f"({trial.clock.strides:g} strides) fitted, "

@@ -33,6 +33,7 @@ class ForcePlates:
     vertical: dict[str, np.ndarray]
     ground_height: float
     forces: dict[str, np.ndarray] | None = None  # foot -> (n, 3)
+    warnings: tuple[str, ...] = ()  # where the file was read by its contents (measurements.py)
 
 
 def read_force_plates(path: str | Path) -> ForcePlates:
@@ -45,7 +46,8 @@ def read_force_plates(path: str | Path) -> ForcePlates:
                   for s in SIDES}
     except InputError:
         forces = None
-    return ForcePlates(table.path, table.time, vertical, _ground_height(table, vertical), forces)
+    return ForcePlates(table.path, table.time, vertical, _ground_height(table, vertical), forces,
+                       table.warnings)
 
 
 def _column(table: Table, side: str, component: str) -> str:

@@ -29,7 +29,8 @@ class Table:
     """Numbers read from one file: time (s), one array per named column, header facts.
 
     ``in_degrees`` is the header's inDegrees flag (None when the file has none); line numbers
-    are 1-based, for messages.
+    are 1-based, for messages; ``warnings`` say where the file was read by its contents against
+    its header.
     """
 
     path: Path
@@ -39,6 +40,7 @@ class Table:
     names_line: int
     first_line: int
     last_line: int
+    warnings: tuple[str, ...] = ()
 
     def column(self, name: str) -> np.ndarray:
         """The column called ``name``; a missing one is an InputError naming the header line."""
@@ -70,10 +72,11 @@ def read_table(path: str | Path) -> Table:
         split = str.split
     names = _short_names(names, path, names_at + 1)
     rows, numbers = _numbers(lines, names_at + 1, names, split, path)
-    _check_counts(header, len(names), len(rows), path)
+    warnings = _check_counts(header, len(names), len(rows), path)
     time = _checked_time(numbers[:, 0], rows, path)
     columns = {name: numbers[:, i] for i, name in enumerate(names) if i > 0}
-    return Table(path, time, columns, _in_degrees(header, path), names_at + 1, rows[0], rows[-1])
+    return Table(path, time, columns, _in_degrees(header, path), names_at + 1, rows[0], rows[-1],
+                 warnings)
 
 
 def _opensim_header(lines: list[str], path: Path) -> tuple[Header, int]:
@@ -180,8 +183,11 @@ def _in_degrees(header: Header, path: Path) -> bool | None:
     return value.lower() == "yes"
 
 
-def _check_counts(header: Header, n_columns: int, n_rows: int, path: Path) -> None:
-    """The header's row and column counts (nRows/datarows, nColumns/datacolumns) if stated."""
+def _check_counts(header: Header, n_columns: int, n_rows: int, path: Path) -> tuple[str, ...]:
+    """The header's row and column counts (nRows/datarows, nColumns/datacolumns) if stated.  A
+    wrong row count, every row being complete (a cut row is refused where it is read), is a
+    warning: the file is read by its contents."""
+    warnings = []
     for keys, found, what in ((("nrows", "datarows"), n_rows, "data rows"),
                               (("ncolumns", "datacolumns"), n_columns, "columns")):
         for key in (k for k in keys if k in header):
@@ -189,9 +195,13 @@ def _check_counts(header: Header, n_columns: int, n_rows: int, path: Path) -> No
             if not value.isdigit():
                 raise InputError(f"malformed header: {key} {value!r} is not a count",
                                  file=path, where=f"line {line}")
-            if int(value) != found:
+            if int(value) != found and what == "data rows":
+                warnings.append(f"{path}: line {line}: the header states {value} data rows, "
+                                f"the file holds {found} complete ones: read by its contents")
+            elif int(value) != found:
                 raise InputError(f"malformed header: it states {value} {what} but the file "
                                  f"holds {found}", file=path, where=f"line {line}")
+    return tuple(warnings)
 
 
 def _checked_time(time: np.ndarray, rows: list[int], path: Path) -> np.ndarray:

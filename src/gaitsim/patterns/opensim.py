@@ -76,7 +76,7 @@ def to_gaitsim(table: Table, ground_height: float = 0.0) -> Kinematics:
     neutral = tuple(f"{j}_{s}" for s in SIDES for j in NEUTRAL_JOINTS)
     notes = (f"coordinate set {cset.name}", note,
              f"neutral (no data): {', '.join(neutral)}",
-             f"ignored columns: {', '.join(_ignored(table))}")
+             f"ignored columns: {', '.join(_ignored(table))}", *table.warnings)
     return Kinematics(table.path, table.rows, cset.name, table.time, q, neutral, notes)
 
 

@@ -32,6 +32,7 @@ class FittedTrial:
     measured: np.ndarray
     events: Events
     clock: Clock
+    warnings: tuple[str, ...] = ()  # where a file was read by its contents against its header
 
 
 def fit_trial(motion: str | Path, grf: str | Path | None = None,
@@ -52,7 +53,9 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
     provenance = _provenance(motion, grf, kin, events, clock, belt, frame, ground)
     pattern = GaitPattern(clock.period, coefficients, provenance,
                           residuals(s, q, clock.period, coefficients, kin.neutral))
-    return FittedTrial(pattern, s, q, events, clock)
+    warnings = tuple(n for n in kin.notes if n.startswith(str(kin.path))) + (
+        plates.warnings if plates else ())
+    return FittedTrial(pattern, s, q, events, clock, warnings)
 
 
 def _check_harmonics(harmonics: int, kin: Kinematics, clock: Clock) -> None:
