@@ -117,3 +117,26 @@ def test_tune_bad_scaled_subjects_exit_2(tmp_path, capsys, value):
 def test_tune_scaled_subjects_are_read():
     assert scaled_bodies("1.60x55,1.95x95") == ((1.6, 55.0), (1.95, 95.0))
     assert scaled_bodies("none") == ()
+
+
+def test_walk_on_ones_own_trial_fits_walks_and_validates(tmp_path, trials, compiled, capsys):
+    motion = trials / "opensim_subject01_treadmill" / "subject01_walk1_ik.mot"
+    grf = trials / "opensim_subject01_treadmill" / "subject01_walk1_grf_15s.mot"
+    out = tmp_path / "own"
+    assert main(["walk", "--trial", str(motion), "--grf", str(grf), "--duration", "4.5",
+                 "--out", str(out), "--quiet"]) == 0
+    assert "vertical max difference" in capsys.readouterr().out
+    pattern = json.loads((out / "pattern.json").read_text())
+    assert pattern["provenance"]["motion"]["file"] == motion.name
+    validation = json.loads((out / "grf_validation.json").read_text())
+    assert validation["mass_kg"] == 72.0 and validation["grf"] == str(grf)
+    assert validation["feet"]["r"]["stances_simulated"] >= 1
+
+
+@pytest.mark.parametrize("argv, option", [(["--trial", "m.mot", "--pattern", "p.json"], "--trial"),
+                                          (["--grf", "g.mot"], "--grf")])
+def test_walk_trial_options_that_exclude_each_other_exit_2(tmp_path, capsys, argv, option):
+    out = tmp_path / "w"
+    assert main(["walk", *argv, "--out", str(out), "--quiet"]) == 2
+    assert option in capsys.readouterr().err
+    assert not out.exists()

@@ -10,6 +10,8 @@ from gaitsim.control.push import Push
 from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate import IntegratorSettings
 
+EXIT_FAILED = 1  # a run that failed or fell; nothing sound to validate
+
 
 def add_body(command) -> None:
     (low_h, high_h), (low_m, high_m) = BOUNDS["height"], BOUNDS["mass"]

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from gaitsim.analysis.gait import format_summary
 from gaitsim.body.subject import load_subject
 from gaitsim.cli import options
+from gaitsim.cli.tools import VALIDATE_SKIP, VALIDATION, validate_folder
+from gaitsim.common.errors import InputError
 from gaitsim.common.physics import GRAVITY
 from gaitsim.dynamics import Model, compile_model
+from gaitsim.patterns.trial import fit_trial
 from gaitsim.results.folder import ResultsFolder
 from gaitsim.results.recording import record
 from gaitsim.simulate import Run
@@ -16,7 +20,7 @@ from gaitsim.viz.plots import grf_figure
 from gaitsim.walk import FIGURES, Walk
 from gaitsim.walking.scenarios import stand
 
-EXIT_FAILED = 1
+TRIAL_FILES = ("pattern.json",)
 
 
 def add_parsers(sub) -> None:
@@ -24,6 +28,12 @@ def add_parsers(sub) -> None:
     walk.add_argument("--subject", help="subject TOML (default: the average male)")
     options.add_body(walk)
     walk.add_argument("--pattern", help="gait pattern JSON from `gaitsim fit` (default: shipped)")
+    walk.add_argument("--trial", metavar="MOTION", help="walk on one's own trial: the pattern "
+                      "fitted to this OpenSim motion (as `gaitsim fit` does), into the results "
+                      "folder as pattern.json")
+    walk.add_argument("--grf", metavar="FORCES", help="with --trial: its per-foot force plates, "
+                      "for the gait events and, after a complete walk, for `gaitsim validate` "
+                      "into the same folder (against --mass, the measured body's)")
     walk.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (10)")
     walk.add_argument("--out", help="results folder (default results/walk)")
     walk.add_argument("--support", help="the supporting components applied from outside, e.g. "
@@ -49,12 +59,34 @@ def add_parsers(sub) -> None:
 def walk_command(args) -> int:
     settings, duration = options.settings(args), options.duration(args.duration)
     pushes = tuple(options.push(text) for text in args.push)
-    walk = Walk(options.subject(args), args.pattern, support=options.support(args.support),
+    extra = (TRIAL_FILES + VALIDATION) if args.trial else ()
+    folder = ResultsFolder(args.out or "results/walk", FIGURES + extra, "--out")
+    pattern = _pattern(args)
+    walk = Walk(options.subject(args), pattern, support=options.support(args.support),
                 balance=not args.no_balance)
-    folder = ResultsFolder(args.out or "results/walk", FIGURES, "--out")
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
-    return report("walk", run, folder)
+    status = report("walk", run, folder)
+    if args.trial:
+        pattern.to_json(folder.path / TRIAL_FILES[0])
+        if args.grf and status == 0:
+            status = validate_folder(folder.path, Path(args.grf), walk.subject.mass,
+                                     VALIDATE_SKIP)
+    return status
+
+
+def _pattern(args):
+    """--pattern, or the pattern fitted to --trial (--grf: its force plates), or None."""
+    if args.trial and args.pattern:
+        raise InputError("--trial and --pattern exclude each other", where="--trial")
+    if args.grf and not args.trial:
+        raise InputError("needs --trial: the forces of the trial walked", where="--grf")
+    if args.trial:
+        trial = fit_trial(args.trial, args.grf)
+        for warning in trial.warnings:
+            print(f"gaitsim walk: warning: {warning}", file=sys.stderr)
+        return trial.pattern
+    return args.pattern
 
 
 def simulate_command(args) -> int:
@@ -80,4 +112,4 @@ def report(name: str, run: Run, folder: ResultsFolder) -> int:
     if run.status == "complete":
         return 0
     print(f"gaitsim: {run.message}", file=sys.stderr)
-    return 128 + run.signal if run.status == "interrupted" else EXIT_FAILED
+    return 128 + run.signal if run.status == "interrupted" else options.EXIT_FAILED

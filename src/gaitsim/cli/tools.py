@@ -13,7 +13,6 @@ from gaitsim.analysis.validation import FOOT, against_plates
 from gaitsim.body.biomod import biomod_text, written_by_gaitsim
 from gaitsim.body.table import table1
 from gaitsim.cli import options
-from gaitsim.cli.run import EXIT_FAILED
 from gaitsim.common import interrupts
 from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
@@ -28,6 +27,7 @@ VALIDATION = ("grf_validation.json", "grf_validation.png")
 DEFAULT_PLATES = (Path(__file__).parents[1] / "data" / "trials" / "opensim_subject01_treadmill"
                   / "subject01_walk1_grf_15s.mot")
 DEFAULT_MASS = 72.6  # kg, subject01 (its README)
+VALIDATE_SKIP = 2.5  # s: stances of the start's transient are left out
 
 
 def add_parsers(sub) -> None:
@@ -57,8 +57,8 @@ def add_parsers(sub) -> None:
                      "shipped subject01 treadmill plates")
     val.add_argument("--mass", type=float, help="the measured subject's mass [kg], needed with "
                      f"--grf (subject01: {DEFAULT_MASS:g})")
-    val.add_argument("--skip", type=float, default=2.5,
-                     help="ignore simulated stances starting before this time [s] (2.5)")
+    val.add_argument("--skip", type=float, default=VALIDATE_SKIP, help="ignore simulated "
+                     f"stances starting before this time [s] ({VALIDATE_SKIP:g})")
     val.set_defaults(func=validate_command)
 
 
@@ -113,22 +113,28 @@ def validate_command(args) -> int:
     if listed(folder) is None:
         raise InputError("not a results folder of gaitsim (no .gaitsim marker)", file=folder)
     check_folder(folder, "results")
+    return validate_folder(folder, plates_path, mass, args.skip)
+
+
+def validate_folder(folder: Path, plates_path: Path, mass: float, skip: float) -> int:
+    """Compare a results folder's GRF with force plates, print and write the figures; 1 when
+    there is nothing sound to compare (then nothing is written)."""
     walk = walk_forces(folder)
     if walk.status != "complete":
         print(f"gaitsim: error: {folder}: the walk did not complete ({walk.status}: "
               f"{walk.message}); its last stances would be averaged into the figures",
               file=sys.stderr)
-        return EXIT_FAILED
+        return options.EXIT_FAILED
     weight = walk.subject.segment_mass * GRAVITY
     plates = read_force_plates(plates_path)
-    result = against_plates(walk.time, walk.forces, plates, weight, mass * GRAVITY, args.skip)
+    result = against_plates(walk.time, walk.forces, plates, weight, mass * GRAVITY, skip)
     missing = [FOOT[f] for f, c in result.items() if c is None]
     if missing:
         print(f"gaitsim: error: no complete stance of the {' and '.join(missing)} foot to "
-              f"compare (after --skip {args.skip:g} s in {folder}, or in {plates_path})",
+              f"compare (after --skip {skip:g} s in {folder}, or in {plates_path})",
               file=sys.stderr)
-        return EXIT_FAILED
-    later = walk.time >= args.skip
+        return options.EXIT_FAILED
+    later = walk.time >= skip
     share = (float(np.mean(walk.support_z[later]) / weight)
              if walk.support_z is not None and later.any() else 0.0)
     for foot, c in result.items():
@@ -138,7 +144,7 @@ def validate_command(args) -> int:
               "forces are compared with the whole weight, so they fall short by that much")
     mark(folder, VALIDATION)
     write_text(folder / VALIDATION[0], json.dumps(
-        {"grf": str(plates_path), "mass_kg": mass, "skip_s": args.skip,
+        {"grf": str(plates_path), "mass_kg": mass, "skip_s": skip,
          "support_share_of_weight": share, "feet": result}, indent=1, sort_keys=True) + "\n")
     write_png(figure(result), folder / VALIDATION[1])
     return 0
