@@ -182,3 +182,23 @@ def test_the_shipped_default_pattern_regenerates_unchanged(trials, tmp_path):
                               "--out", str(out)])
     assert run(args) == 0
     assert out.read_bytes() == DEFAULT_PATTERN.read_bytes()
+
+
+def test_the_steps_residuals_make_up_the_whole_trials(fitted):
+    """Step by step (paper Fig. 6, per step): every sample in one step, and the steps' mean
+    squares weighted by their samples give back each coordinate's RMS over the trial."""
+    from gaitsim.patterns.report import display_unit, step_residuals
+
+    trial = fitted["subject01 treadmill"]
+    steps = step_residuals(trial)
+    assert len(steps) == len(trial.clock.strikes) - 1 == 5
+    assert sum(s["samples"] for s in steps) == len(trial.pattern_time)
+    assert [s["first_foot"] for s in steps] == ["r", "l", "r", "l", "r"]
+    for name, whole in trial.pattern.residuals.items():
+        if whole["rms"] is None:
+            assert all(s["rms"][name] is None for s in steps)
+            continue
+        factor = display_unit(name)[1]
+        mean_square = sum(s["samples"] * s["rms"][name] ** 2 for s in steps) / sum(
+            s["samples"] for s in steps)
+        assert np.sqrt(mean_square) == pytest.approx(factor * whole["rms"], rel=1e-9), name

@@ -27,6 +27,7 @@ from gaitsim.walk import Walk
 RESIDUALS_CSV = "pattern_residuals.csv"
 RESIDUALS_PNG = "pattern_residuals.png"
 GROUND_JSON = "pattern_ground.json"
+STEPS_CSV = "pattern_steps.csv"
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -63,10 +64,13 @@ def run(args: argparse.Namespace) -> int:
         return 2
     if fig is not None:  # claimed first: the pattern file may be in it
         inside = (out.name,) if out.resolve().parent == folder.resolve() else ()
-        claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG, GROUND_JSON, *inside), "--report-dir")
+        claim_folder(folder, (RESIDUALS_CSV, RESIDUALS_PNG, GROUND_JSON, STEPS_CSV, *inside),
+                     "--report-dir")
     trial.pattern.to_json(out)
+    per_step = report.step_residuals(trial)
     if fig is not None:
         report.write_csv(rows, folder / RESIDUALS_CSV)
+        report.write_steps_csv(per_step, folder / STEPS_CSV)
         write_png(fig, folder / RESIDUALS_PNG)
     belt = trial.pattern.provenance["belt_speed"]
     for warning in trial.warnings:
@@ -77,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "
           f"({belt['how']})")
     print(report.format_table(rows))
+    print(report.format_steps(per_step))
     if folder is not None:  # the pattern on the built-in body: where it puts the feet
         walk = Walk(pattern=trial.pattern)
         ground = walk.pattern.provenance["ground"]

@@ -1,12 +1,14 @@
 """How good a pattern is: the table of the RMS and maximum residual per coordinate (measured -
-pattern; degrees for angles, mm for positions).  Its figure, the paper's Fig. 6, is
-viz/residuals.py."""
+pattern; degrees for angles, mm for positions), over the whole trial and step by step.  Its
+figure, the paper's Fig. 6, is viz/residuals.py."""
 
 from __future__ import annotations
 
 import csv
 import math
 from pathlib import Path
+
+import numpy as np
 
 from gaitsim.body.skeleton import COORDINATES
 
@@ -48,3 +50,48 @@ def write_csv(rows, path: Path) -> None:
         for name, unit, rms, top in rows:
             writer.writerow([name, unit, "" if rms is None else f"{rms:.3f}",
                              "" if top is None else f"{top:.3f}"])
+
+
+def step_residuals(trial) -> list[dict]:
+    """Each measured step (a heel strike to the other foot's): its span [s], the foot it starts
+    on, its samples, and the RMS residual per coordinate in display units (None: no data)."""
+    pattern, clock = trial.pattern, trial.clock
+    error = trial.measured - pattern.value(trial.pattern_time)
+    offset = 0.0 if clock.first_side == "r" else 0.5 * pattern.period
+    sides = ("r", "l") if clock.first_side == "r" else ("l", "r")
+    steps = []
+    for k in range(len(clock.strikes) - 1):
+        a, b = (offset + 0.5 * pattern.period * j for j in (k, k + 1))
+        inside = (trial.pattern_time >= a) & (trial.pattern_time < b)
+        rms = {}
+        for i, name in enumerate(COORDINATES):
+            _, factor = display_unit(name)
+            no_data = pattern.residuals.get(name, {}).get("rms") is None
+            rms[name] = None if no_data else float(factor * np.sqrt(np.mean(error[inside, i] ** 2)))
+        steps.append({"from_s": float(clock.strikes[k]), "to_s": float(clock.strikes[k + 1]),
+                      "first_foot": sides[k % 2], "samples": int(inside.sum()), "rms": rms})
+    return steps
+
+
+def format_steps(steps: list[dict]) -> str:
+    """A line per step: the joints' mean RMS residual and the worst coordinate."""
+    lines = []
+    for k, step in enumerate(steps, 1):
+        angles = {n: v for n, v in step["rms"].items() if v is not None and n not in POSITIONS}
+        worst = max(angles, key=angles.get)
+        lines.append(f"step {k} ({step['from_s']:.3f}-{step['to_s']:.3f} s, from the "
+                     f"{'right' if step['first_foot'] == 'r' else 'left'} heel strike): angles "
+                     f"{np.mean(list(angles.values())):.2f} deg RMS on average, worst {worst} "
+                     f"{angles[worst]:.2f} deg")
+    return "\n".join(lines)
+
+
+def write_steps_csv(steps: list[dict], path: Path) -> None:
+    """The per-step RMS residuals as CSV: a row per coordinate, a column per step."""
+    with open(path, "w", newline="", encoding="utf-8") as out:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(["coordinate", "unit"] + [f"step_{k}" for k in range(1, len(steps) + 1)])
+        for name in COORDINATES:
+            values = [step["rms"][name] for step in steps]
+            writer.writerow([name, display_unit(name)[0]] +
+                            ["" if v is None else f"{v:.3f}" for v in values])
