@@ -12,6 +12,7 @@ from conftest import REPO
 EXAMPLES = sorted((REPO / "examples").glob("*.py"))
 
 
+@pytest.mark.acceptance
 @pytest.mark.parametrize("script", EXAMPLES, ids=[p.stem for p in EXAMPLES])
 def test_example_runs(script, tmp_path, compiled):
     done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,

@@ -11,6 +11,7 @@ from gaitsim.control.push import Push
 from gaitsim.robustness import START_STRIDE, RobustnessSettings, robustness
 
 
+@pytest.mark.acceptance
 def test_the_bracket_holds_when_walked_again(compiled):
     settings = RobustnessSettings(duration=6.0, bisections=2, max_impulse=40.0,
                                   directions=("left",), phases=(0.0,))
@@ -33,6 +34,7 @@ def test_bad_options_exit_2(tmp_path, capsys, option, value):
     assert not out.exists()
 
 
+@pytest.mark.acceptance
 def test_the_command_writes_its_table_and_plot(tmp_path, compiled):
     out = tmp_path / "r"
     assert main(["robustness", "--duration", "4.5", "--bisections", "1", "--directions",

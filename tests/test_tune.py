@@ -9,6 +9,7 @@ from gaitsim import tune as tuning
 from gaitsim.walking import TUNABLE, tuned_gains
 
 
+@pytest.mark.acceptance
 def test_one_generation_from_the_shipped_gains(compiled):
     settings = tuning.TuneSettings(duration=0.3, generations=1, popsize=2,
                                    variations=(("k", 0.8),), subjects=((1.95, 95.0),))
