@@ -2,8 +2,8 @@
 
 The public API: a subject (load_subject, scale_subject), gait patterns (GaitPattern,
 default_pattern, fit_trial), the walk (Walk, its parameters and IntegratorSettings), results
-(Result, WalkResult, write_results, summary, format_summary) and validation against force
-plates (read_force_plates, against_plates).  docs/api.md shows them in use.
+(Result, WalkResult, write_results, summary, format_summary), pushes (Push) and validation
+against force plates (read_force_plates, against_plates).  docs/api.md shows them in use.
 """
 
 from gaitsim.analysis.gait import format_summary, summary
@@ -11,6 +11,7 @@ from gaitsim.analysis.validation import against_plates
 from gaitsim.body.subject import Subject, load_subject, scale_subject
 from gaitsim.common.errors import InputError
 from gaitsim.common.version import VERSION as __version__
+from gaitsim.control.push import Push
 from gaitsim.dynamics import ModelParameters
 from gaitsim.patterns import GaitPattern, default_pattern
 from gaitsim.patterns.forceplates import read_force_plates
@@ -20,7 +21,7 @@ from gaitsim.simulate import IntegratorSettings, Result
 from gaitsim.walk import Walk, WalkResult
 from gaitsim.walking import Fall, default_walk_parameters
 
-__all__ = ["Fall", "GaitPattern", "InputError", "IntegratorSettings", "ModelParameters",
+__all__ = ["Fall", "GaitPattern", "InputError", "IntegratorSettings", "ModelParameters", "Push",
            "Result", "Subject", "Walk", "WalkResult", "against_plates", "default_pattern",
            "default_walk_parameters", "fit_trial", "format_summary", "load_subject",
            "read_force_plates", "scale_subject", "summary", "write_results"]
