@@ -86,6 +86,7 @@ def _setup(subject_path, settings: TuneSettings) -> None:
     starts = {}
     with contextlib.redirect_stderr(io.StringIO()):
         for body, walk in _walks(subject_path, settings).items():
+            walk.compiled  # noqa: B018 (loaded once, shared by the walks varied from it)
             for k in {nominal.contact.k} | (ks if body is None else set()):  # scaled: nominal k
                 start = walk.varied(replace(nominal, contact=replace(nominal.contact, k=k)))
                 start.compiled, start.x0  # noqa: B018 (load and fit once)

@@ -65,8 +65,8 @@ class Walk:
 
     def varied(self, params: ModelParameters) -> Walk:
         """This walk with other parameters (scaled to the body as this walk's were), sharing
-        the compiled model, and the fitted pattern and start when the stiffness k is the same
-        (they depend on it through the static penetration)."""
+        what this walk has made already: the compiled model, and the fitted pattern and start
+        when the stiffness k is the same (they depend on it through the static penetration)."""
         other = copy.copy(self)
         other.params = for_body(params, self.subject) if self.scale_gains else params
         if params.contact.k != self.params.contact.k:
