@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 from gaitsim.body.subject import default_subject_path
 from gaitsim.cli import main, options
+from gaitsim.control.support import COMPONENTS
 from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
 from gaitsim.patterns.pattern import GaitPattern
@@ -200,10 +201,10 @@ OPTIONS = {"--height": st.floats(allow_nan=True, allow_infinity=True),
 
 def _valid_support(text: str) -> bool:
     try:
-        options.support(text)
+        names = options.support(text)
     except InputError:
         return False
-    return not text.startswith("-")
+    return not text.startswith("-") and all(n in COMPONENTS for n in names)
 
 
 @pytest.mark.parametrize("n", CAMPAIGNS)

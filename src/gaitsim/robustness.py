@@ -45,7 +45,7 @@ class RobustnessSettings:
 def _setup(subject, height, mass) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent's to handle
     walk = Walk(subject, height=height, mass=mass)
-    walk.x0  # noqa: B018 (compile and fit once per process)
+    walk.compiled, walk.x0  # noqa: B018 (load the library and fit the pattern once)
     _worker["walk"] = walk
 
 

@@ -50,10 +50,7 @@ class Walk:
                  mass: float | None = None, support: Iterable[str] | None = None,
                  balance: bool = True, scale_gains: bool = True, fall: Fall | None = Fall()):
         subject = subject if isinstance(subject, Subject) else load_subject(subject)
-        if height is not None or mass is not None:
-            subject = scale_subject(subject, subject.height if height is None else height,
-                                    subject.mass if mass is None else mass)
-        self.subject = subject
+        self.subject = subject = scale_subject(subject, height, mass)
         self.measured = (pattern if isinstance(pattern, GaitPattern) else
                          default_pattern() if pattern is None else GaitPattern.from_json(pattern))
         params = default_walk_parameters() if params is None else params
@@ -76,7 +73,7 @@ class Walk:
 
     @cached_property
     def compiled(self) -> CompiledModel:
-        """The model compiled to C (loaded from the cache when it was built before)."""
+        """The model compiled to C, taken from the on-disk cache where it is there."""
         return compile_model(self.model)
 
     @cached_property

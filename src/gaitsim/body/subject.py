@@ -171,13 +171,19 @@ def subject_from_dict(d: dict) -> Subject:
                       "contact_points": {n: tuple(v) for n, v in d["contact_points"].items()}})
 
 
-def scale_subject(subject: Subject, height: float, mass: float) -> Subject:
-    """Scale to another person: lengths with height, diameters so the total mass matches.
+def scale_subject(subject: Subject, height: float | None = None,
+                  mass: float | None = None) -> Subject:
+    """Scale to another person: lengths with height, diameters so the total mass matches
+    (None keeps the subject's own; with neither, the subject itself).
 
     Segment mass goes as length times diameter squared, so after lengths grow by
     a = height / subject.height the diameters grow by sqrt(mass / (a * segment_mass)).
     Densities are kept.
     """
+    if height is None and mass is None:
+        return subject
+    height = subject.height if height is None else height
+    mass = subject.mass if mass is None else mass
     check_body(height, mass)
     a = height / subject.height
     f = math.sqrt(mass / (a * subject.segment_mass))

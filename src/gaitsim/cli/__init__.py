@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gaitsim.cli import fit, robust, run, tools
+from gaitsim.cli import fit, options, robust, run, tools
 from gaitsim.common import interrupts
 from gaitsim.common.errors import InputError
 
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             return args.func(args)
         except InputError as err:
-            print(f"gaitsim: error: {err}", file=sys.stderr)
+            print(f"gaitsim: error: {options.as_option(err)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         except interrupts.Interrupted as stop:
             print(f"gaitsim: interrupted by {stop}", file=sys.stderr)

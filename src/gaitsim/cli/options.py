@@ -7,10 +7,18 @@ import math
 from gaitsim.body.subject import BOUNDS, Subject, load_subject, scale_subject
 from gaitsim.common.errors import InputError
 from gaitsim.control.push import Push
-from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate import IntegratorSettings
 
 EXIT_FAILED = 1  # a run that failed or fell; nothing sound to validate
+# Fields the library checks that an option of the same name sets: its errors name the option.
+OPTION_FIELDS = ("height", "mass", "support")
+
+
+def as_option(err: InputError) -> InputError:
+    """A library error about a field set by an option, naming the option instead."""
+    if err.file is None and err.where in OPTION_FIELDS:
+        return InputError(err.reason, where=f"--{err.where}")
+    return err
 
 
 def add_body(command) -> None:
@@ -34,17 +42,7 @@ def add_integrator(command) -> None:
 
 def subject(args) -> Subject:
     """The subject TOML (default: the average male), scaled to --height and --mass if given."""
-    person = load_subject(args.subject)
-    asked = {name: getattr(args, name) for name in BOUNDS}
-    for name, value in asked.items():
-        low, high = BOUNDS[name]
-        if value is not None and not (math.isfinite(value) and low <= value <= high):
-            raise InputError(f"must be between {low:g} and {high:g}, got {value!r}",
-                             where=f"--{name}")
-    if all(value is None for value in asked.values()):
-        return person
-    return scale_subject(person, person.height if asked["height"] is None else asked["height"],
-                         person.mass if asked["mass"] is None else asked["mass"])
+    return scale_subject(load_subject(args.subject), args.height, args.mass)
 
 
 def settings(args) -> IntegratorSettings:
@@ -67,11 +65,7 @@ def support(text: str | None) -> list[str] | None:
         return []
     if not names:
         raise InputError("needs component names or 'none'", where="--support")
-    for name in names:
-        if name not in COMPONENTS:
-            raise InputError(f"unknown component {name!r} (expected {', '.join(COMPONENTS)} or "
-                             "none)", where="--support")
-    return names
+    return names  # their names are checked by SupportingWrench.from_outside
 
 
 def push(text: str) -> Push:

@@ -62,8 +62,8 @@ def walk_command(args) -> int:
     extra = (TRIAL_FILES + VALIDATION) if args.trial else ()
     folder = ResultsFolder(args.out or "results/walk", FIGURES + extra, "--out")
     pattern = _pattern(args)
-    walk = Walk(options.subject(args), pattern, support=options.support(args.support),
-                balance=not args.no_balance)
+    walk = Walk(args.subject, pattern, height=args.height, mass=args.mass,
+                support=options.support(args.support), balance=not args.no_balance)
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
     status = report("walk", run, folder)

@@ -77,14 +77,14 @@ class SupportingWrench:
         return cls({c: (ForceGains(on=False) if i < 3 else TorqueGains(on=False))
                     for i, c in enumerate(COMPONENTS)})
 
-    def from_outside(self, names, where: str = "support") -> "SupportingWrench":
+    def from_outside(self, names) -> "SupportingWrench":
         """Exactly the named components act from outside (none: no support at all); one not
         named that the legs produce (virtual) stays so."""
         chosen = list(names)
         for n in chosen:
             if n not in COMPONENTS:
                 raise InputError(f"unknown component {n!r} (expected {', '.join(COMPONENTS)} "
-                                 "or none)", where=where)
+                                 "or none)", where="support")
         return SupportingWrench({c: replace(g, on=c in chosen, virtual=g.virtual and c not in
                                             chosen) for c, g in self.components.items()})
 

@@ -25,4 +25,5 @@ STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll
 FILE = resources.files("gaitsim") / "data" / "tuned_walk.json"
 GAINS = {name: float(value) for name, value in json.loads(FILE.read_text("utf-8"))["gains"].items()
          if name in BOUNDS}
-assert set(GAINS) == set(BOUNDS), f"{FILE} lacks gains {set(BOUNDS) - set(GAINS)}"
+if set(GAINS) != set(BOUNDS):
+    raise RuntimeError(f"{FILE} lacks the gains {sorted(set(BOUNDS) - set(GAINS))}")

@@ -37,7 +37,8 @@ def walk_forces(folder: Path) -> WalkForces:
     try:
         doc = json.loads(summary.read_text(encoding="utf-8"))
         subject = subject_from_dict(doc["parameters"]["subject"])
-        subject.segment_mass
+        if not subject.segment_mass > 0:
+            raise ValueError(f"segments weighing {subject.segment_mass!r} kg")
         status, message = str(doc["status"]), str(doc.get("message", ""))
     except FileNotFoundError:
         raise InputError("missing: not a results folder", file=summary) from None

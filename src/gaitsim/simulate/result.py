@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import platform
 from dataclasses import dataclass, field, fields, is_dataclass
+from functools import cached_property
 from importlib import metadata
 
 import numpy as np
@@ -71,12 +72,12 @@ class Result:
     def complete(self) -> bool:
         return self.status == "complete"
 
-    @property
+    @cached_property
     def grf(self) -> np.ndarray:
         """Ground reaction force per foot (n, 2, 3): right, left."""
         return self.point_forces.reshape(len(self.t), 2, 5, 3).sum(axis=2)
 
-    @property
+    @cached_property
     def cop(self) -> np.ndarray:
         """Centre of pressure per foot on the ground plane (n, 2, 2), x and y.
 

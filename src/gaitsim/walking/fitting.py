@@ -46,7 +46,7 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     lowest = heights_along(heights, fitted.value(t)).min(axis=1)
     coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
     placed = GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
-    ground = ground_report(placed, model, static_penetration(model, k))
+    ground = ground_report(placed, heights, static_penetration(model, k))
     return GaitPattern(pattern.period, coefficients,
                        {**fitted.provenance, "ground": asdict(ground)}, fitted.residuals)
 

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from gaitsim.body.subject import CONTACT_POINTS
-from gaitsim.dynamics import Model
 from gaitsim.patterns.pattern import GaitPattern
-from gaitsim.walking.footprints import contact_heights, heights_along
+from gaitsim.walking.footprints import heights_along
 
 SAMPLES = 400  # per stride
 
@@ -36,10 +36,11 @@ class Ground:
     static_mm: float
 
 
-def ground_report(pattern: GaitPattern, model: Model, static_penetration: float) -> Ground:
-    """The figures of :class:`Ground` for the pattern on this model (static_penetration in m)."""
+def ground_report(pattern: GaitPattern, heights: ca.Function,
+                  static_penetration: float) -> Ground:
+    """The figures of :class:`Ground` for the pattern on a model (heights: its contact points'
+    heights, footprints.contact_heights; static_penetration in m)."""
     t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
-    heights = contact_heights(model)
     depth = -heights_along(heights, pattern.value(t))[:, :len(CONTACT_POINTS)]
     down = depth > 0.0
     measured = measured_stance(pattern.provenance.get("events", {}), pattern.period)
