@@ -26,12 +26,13 @@ from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.results.folder import ResultsFolder, write_results
 from gaitsim.results.recording import record
 from gaitsim.simulate import IntegratorSettings, Result, Run, simulate
+from gaitsim.viz.energy import power_figure
 from gaitsim.viz.frames import frames_figure
 from gaitsim.viz.plots import grf_figure, hip_flexion_figure
 from gaitsim.viz.viewer import PAGE, motion_of, viewer_html
 from gaitsim.walking import Fall, default_walk_parameters, fit_to_subject, for_body, initial_state
 
-FIGURES = ("grf.png", "hip_flexion.png", "frames.png", PAGE)
+FIGURES = ("grf.png", "hip_flexion.png", "power.png", "frames.png", PAGE)
 
 
 class Walk:
@@ -114,7 +115,7 @@ class Walk:
         solver counters) and the walk's summary."""
         if not isinstance(folder, ResultsFolder):
             folder = ResultsFolder(folder, FIGURES)
-        run, strides, walked = self.runner(settings, pushes), Strides(), {}
+        run, strides, walked = self.runner(settings, pushes), Strides(self.weight), {}
 
         def extra() -> dict:
             walked.update(strides.summary(self.pattern, run.status, run.message))
@@ -140,7 +141,7 @@ class WalkResult(Result):
 
     def summary(self) -> dict:
         """What the walk did (analysis/gait.py): strides, speed, drift, effort, status."""
-        return summary(self, self.pattern)
+        return summary(self, self.pattern, self.weight)
 
     def save(self, folder: str | Path) -> Path:
         """Write the results folder (as `gaitsim walk` does) at ``folder``."""
@@ -154,6 +155,7 @@ def _figures(result: Result, walk: Walk | WalkResult) -> dict:
     title = f"gaitsim walk of {walk.model.subject.name} ({result.status})"
     return {"grf.png": grf_figure(result, walk.weight),
             "hip_flexion.png": hip_flexion_figure(result),
+            "power.png": power_figure(result, walk.weight / GRAVITY),
             "frames.png": frames_figure(walk.model, result.t, result.q, walk.pattern.period),
             PAGE: viewer_html(motion_of(result), walk.model, title)}
 

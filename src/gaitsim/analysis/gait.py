@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from gaitsim.analysis.energy import StrideWork, energy_summary, joint_power, joint_torques
 from gaitsim.body.skeleton import index
 from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate.result import Result
@@ -26,23 +27,32 @@ def heel_strikes(result: Result, foot: int) -> np.ndarray:
 
 
 class _Sums:
-    """Sums over the samples of one stride: time, root coordinates, squared support wrench."""
+    """Sums over the samples of one stride: time, root coordinates, squared support wrench,
+    and the joints' work (analysis/energy.py)."""
 
-    def __init__(self):
+    def __init__(self, x: float):
         self.n, self.t, self.q, self.support_sq = 0, 0.0, np.zeros(6), np.zeros(6)
+        self.x = x  # the trunk's forward position at the stride's heel strike
+        self.work = StrideWork()
 
-    def add(self, t, q, support) -> None:
+    def add(self, t, q, support, power, dt, torque) -> None:
         self.n += len(t)
         self.t += float(t.sum())
         self.q += q.sum(axis=0)
         self.support_sq += (support ** 2).sum(axis=0)
+        self.work.add(power, dt, torque)
 
 
 class Strides:
-    """The right foot's strides of a walk, fed chunk by chunk (:meth:`add`)."""
+    """The right foot's strides of a walk, fed chunk by chunk (:meth:`add`); weight [N] of the
+    body, for the cost of transport."""
 
-    def __init__(self):
+    def __init__(self, weight: float | None = None):
+        self.body_weight = weight
         self.strikes: list[float] = []
+        self.strike_x: list[float] = []
+        self.works: list[StrideWork] = []
+        self.last_t: float | None = None
         self.per_stride_rms: list[np.ndarray] = []
         self.means: list[tuple[float, np.ndarray]] = []  # of each complete stride: t, root q
         self.current: _Sums | None = None
@@ -55,6 +65,9 @@ class Strides:
         w = chunk.support_weights[:, 0]
         if not len(t):
             return
+        power, torque = joint_power(chunk), joint_torques(chunk)
+        dt = np.diff(t, prepend=t[0] if self.last_t is None else self.last_t)
+        self.last_t = float(t[-1])
         before = np.concatenate([[ON if self.weight is None else self.weight], w[:-1]])
         up = np.flatnonzero((before < ON) & (w >= ON))
         if self.weight is None:
@@ -62,22 +75,24 @@ class Strides:
         edges = [0, *up.tolist(), len(t)]
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             if k > 0:
-                self._strike(float(t[a]))
+                self._strike(float(t[a]), float(q[a, X]))
             if self.current is not None and b > a:
-                self.current.add(t[a:b], q[a:b], s[a:b])
+                self.current.add(t[a:b], q[a:b], s[a:b], power[a:b], dt[a:b], torque[a:b])
         self.effort_sq += (s ** 2).sum(axis=0)
         self.effort_peak = np.maximum(self.effort_peak, np.abs(s).max(axis=0))
         self.n += len(t)
         self.ends = [self.ends[0] if self.ends else (float(t[0]), q[0]), (float(t[-1]), q[-1])]
         self.weight = float(w[-1])
 
-    def _strike(self, time: float) -> None:
+    def _strike(self, time: float, x: float) -> None:
         done = self.current
         if done is not None and done.n:
             self.per_stride_rms.append(np.sqrt(done.support_sq / done.n))
             self.means.append((done.t / done.n, done.q / done.n))
+            self.works.append(done.work)
         self.strikes.append(time)
-        self.current = _Sums()
+        self.strike_x.append(x)
+        self.current = _Sums(x)
 
     def summary(self, pattern, status: str = "complete", message: str = "") -> dict:
         """The walk's figures: every length in m, angle in degrees, force in N, torque in N m.
@@ -110,15 +125,17 @@ class Strides:
             "heading_drift_deg": float(np.degrees(change[YAW])),
             "lateral_drift_m": float(change[Y]),
             "supporting_effort": effort,
+            "energy": energy_summary(self.works[:n], self.body_weight,
+                                     self.strike_x[n] - self.strike_x[0] if n else 0.0),
             "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
             "pattern_ground": getattr(pattern, "provenance", {}).get("ground"),
             "pattern_stance": getattr(pattern, "provenance", {}).get("stance"),
         }
 
 
-def summary(result: Result, pattern) -> dict:
-    """:meth:`Strides.summary` of a whole result held in memory."""
-    strides = Strides()
+def summary(result: Result, pattern, weight: float | None = None) -> dict:
+    """:meth:`Strides.summary` of a whole result held in memory (weight [N]: the body's)."""
+    strides = Strides(weight)
     strides.add(result)
     return strides.summary(pattern, result.status, result.message)
 
@@ -136,6 +153,13 @@ def format_summary(s: dict) -> str:
         "supporting effort (RMS / peak): " + ", ".join(
             f"{c} {v['rms']:.1f}/{v['peak']:.1f}" for c, v in s["supporting_effort"].items()),
     ]
+    e = s.get("energy") or {}
+    if e.get("strides"):
+        cot = e["cost_of_transport"]
+        lines.append(f"joints' work per stride: +{e['positive_work_per_stride_j']:.1f} J / "
+                     f"{e['negative_work_per_stride_j']:.1f} J, mechanical cost of transport "
+                     f"{'n/a' if cot is None else f'{cot:.3f}'}, torque RMS "
+                     f"{e['torque_rms_n_m']:.1f} N m")
     if s.get("pattern_balance"):
         b = s["pattern_balance"]
         lines.append(f"pattern balanced: the lateral centre of pressure it needs in single support "

@@ -1,0 +1,190 @@
+"""One runner for many independent runs: sensitivity cases, tune's candidates, parameter grids.
+
+Runs go to local worker processes (one per core) by default, or to a ``dask.distributed``
+cluster when given its scheduler's address, so that a lab's cluster runs the same command.
+With a folder, each finished run is written there at once (``runs/<key>.json``, atomically,
+with the task it ran); started again on the same folder, a sweep takes the runs already there
+and does only the others.  A worker process that dies loses only the runs it held: they run
+again, up to RETRIES times (dask's scheduler does the same on a cluster).
+
+The function a sweep runs must be a module-level function of gaitsim (workers import it) taking
+one task, a JSON-ready value, and returning a JSON-ready dict; what it needs beyond the task it
+makes once per process and keeps (functools.cache).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any, Callable
+
+from gaitsim.common.atomic import write_text
+from gaitsim.common.errors import InputError
+from gaitsim.common.outputs import check_folder, claim_folder, listed, mark
+
+FORMAT = "gaitsim-sweep/1"
+MANIFEST = "sweep.json"
+RUNS = "runs"
+RETRIES = 2             # times a run lost with its worker process is started again
+CONNECT_TIMEOUT = 10.0  # s to wait for a dask scheduler to answer
+KEY = re.compile(r"^[A-Za-z0-9_.+=-]{1,120}$")
+
+
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+
+
+def _key_check(keys) -> None:
+    bad = [k for k in keys if not KEY.match(k)]
+    if bad:
+        raise ValueError(f"sweep keys must be file names of letters, digits and _.+=-: {bad[:3]}")
+
+
+class Sweep:
+    """Runs ``fn`` over tasks; ``scheduler``: a dask scheduler's address (tcp://host:port) or
+    None for local processes (``workers`` of them, default one per core); ``folder``: where
+    finished runs are kept (None: in memory only); progress goes to ``log``."""
+
+    def __init__(self, fn: Callable[[Any], dict], scheduler: str | None = None,
+                 workers: int | None = None, folder: Path | None = None, log=sys.stderr):
+        self.fn, self.scheduler, self.folder, self.log = fn, scheduler, folder, log
+        self.workers = workers or os.cpu_count() or 1
+        self.ran: list[str] = []  # keys computed by the last map, in order of completion
+        self._client = _connect(scheduler) if scheduler else None
+
+    def map(self, tasks: dict[str, Any]) -> dict[str, dict]:
+        """Every task's result, by key: those already in the folder read back, the rest run."""
+        _key_check(tasks)
+        done = {k: v for k, v in self._stored(tasks).items()}
+        todo = {k: t for k, t in tasks.items() if k not in done}
+        self.ran, start = [], time.perf_counter()
+        if done:
+            print(f"{len(done)} of {len(tasks)} runs already done in {self.folder}", file=self.log)
+        runner = self._dask if self._client is not None else self._local
+        for key, result in runner(todo):
+            self._keep(key, tasks[key], result)
+            done[key] = result
+            self.ran.append(key)
+            print(f"{len(done)}/{len(tasks)} {key} ({time.perf_counter() - start:.0f} s)",
+                  file=self.log)
+        return {k: done[k] for k in tasks}
+
+    def close(self) -> None:
+        if self._client is not None:
+            self._client.close()
+
+    def _stored(self, tasks: dict) -> dict[str, dict]:
+        """The folder's finished runs of these very tasks."""
+        if self.folder is None or not (self.folder / RUNS).is_dir():
+            return {}
+        out = {}
+        for key, task in tasks.items():
+            path = self.folder / RUNS / f"{key}.json"
+            try:
+                doc = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                continue  # not there, or not complete: run it
+            if doc.get("task") == _plain(task):
+                out[key] = doc["result"]
+        return out
+
+    def _keep(self, key: str, task, result: dict) -> None:
+        if self.folder is not None:
+            write_text(self.folder / RUNS / f"{key}.json",
+                       json.dumps({"task": _plain(task), "result": result}, sort_keys=True) + "\n")
+
+    def _local(self, todo: dict):
+        """Local processes; a pool broken by a dying worker is made anew for the runs lost."""
+        tries = dict.fromkeys(todo, 0)
+        while todo:
+            with ProcessPoolExecutor(min(self.workers, len(todo)), get_context("spawn"),
+                                     initializer=_ignore_interrupts) as pool:
+                futures = {pool.submit(self.fn, task): key for key, task in todo.items()}
+                try:
+                    pending = set(futures)
+                    while pending:
+                        finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                        for future in finished:
+                            key = futures[future]
+                            try:
+                                result = future.result()
+                            except BrokenProcessPool:
+                                continue
+                            todo.pop(key)
+                            yield key, result
+                except BaseException:
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    raise
+            for key in todo:
+                tries[key] += 1
+                if tries[key] > RETRIES:
+                    raise RuntimeError(f"run {key} was lost with its worker {tries[key]} times")
+            if todo:
+                print(f"a worker died: {len(todo)} runs start again", file=self.log)
+
+    def _dask(self, todo: dict):
+        """The cluster's workers; the scheduler re-runs what a dying worker held."""
+        from distributed import as_completed  # noqa: PLC0415 (dask is needed with a scheduler)
+        futures = {self._client.submit(self.fn, task, key=f"gaitsim-{key}", pure=False): key
+                   for key, task in todo.items()}
+        try:
+            for future in as_completed(list(futures)):
+                yield futures[future], future.result()
+        except BaseException:
+            self._client.cancel(list(futures))
+            raise
+
+
+def _connect(address: str):
+    """A client of the dask scheduler at address; InputError when it does not answer."""
+    try:
+        from distributed import Client  # noqa: PLC0415 (needed with a scheduler only)
+    except ImportError as err:
+        raise InputError("needs the dask.distributed package: pip install 'gaitsim[dask]'",
+                         where="--scheduler") from err
+    if not re.match(r"^(tcp|tls|inproc|ws|wss)://", address):
+        raise InputError(f"expected a scheduler address like tcp://host:8786, got {address!r}",
+                         where="--scheduler")
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as err:
+        raise InputError(f"the scheduler at {address} does not answer within "
+                         f"{CONNECT_TIMEOUT:g} s ({type(err).__name__})", where="--scheduler") \
+            from err
+
+
+def _plain(value):
+    """A task as JSON has it (tuples as lists), for comparing with a stored one."""
+    return json.loads(json.dumps(value))
+
+
+def open_folder(path: Path, description: dict, outputs: tuple[str, ...], where: str) -> Path:
+    """The sweep's folder: the same sweep's folder is resumed; an absent, empty or gaitsim
+    folder holding no sweep is claimed; another sweep's is refused (its runs are kept)."""
+    path = Path(path)
+    manifest = path / MANIFEST
+    names = listed(path) if path.is_dir() else None
+    if names is not None and MANIFEST in names and manifest.is_file():
+        try:
+            stored = json.loads(manifest.read_text(encoding="utf-8")).get("sweep")
+        except (OSError, ValueError, AttributeError):
+            stored = None
+        if stored != _plain(description):
+            raise InputError("holds the runs of another sweep; choose another path, or remove "
+                             "it to start again", file=path, where=where)
+        check_folder(path, where)
+        return path
+    check_folder(path, where)
+    claim_folder(path, (MANIFEST, RUNS, *outputs), where)
+    mark(path, (MANIFEST, RUNS, *outputs))
+    write_text(manifest, json.dumps({"format": FORMAT, "sweep": _plain(description)},
+                                    indent=1, sort_keys=True) + "\n")
+    return path
