@@ -28,7 +28,7 @@ from typing import Any, Callable
 
 from gaitsim.common.atomic import write_text
 from gaitsim.common.errors import InputError
-from gaitsim.common.outputs import check_folder, claim_folder, listed, mark
+from gaitsim.common.outputs import check_folder, claim_folder, listed
 
 FORMAT = "gaitsim-sweep/1"
 MANIFEST = "sweep.json"
@@ -183,8 +183,7 @@ def open_folder(path: Path, description: dict, outputs: tuple[str, ...], where: 
         check_folder(path, where)
         return path
     check_folder(path, where)
-    claim_folder(path, (MANIFEST, RUNS, *outputs), where)
-    mark(path, (MANIFEST, RUNS, *outputs))
+    claim_folder(path, (MANIFEST, f"{RUNS}/", *outputs), where)
     write_text(manifest, json.dumps({"format": FORMAT, "sweep": _plain(description)},
                                     indent=1, sort_keys=True) + "\n")
     return path

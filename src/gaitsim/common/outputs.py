@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Callable, Iterable
@@ -72,9 +73,16 @@ def _foreign(folder: Path, names: set[str]) -> list[str]:
             entry.name.startswith(f".{n}.") for n in (*names, MARKER))  # atomic.write_text's
         ours = entry.name == MARKER or temp
         ours = ours or (entry.name in names and entry.is_file() and not entry.is_symlink())
+        ours = ours or (f"{entry.name}/" in names and _files_only(entry))
         if not ours:
             out.append(entry.name)
     return out
+
+
+def _files_only(entry: Path) -> bool:
+    """A sub-folder a marker lists as ``name/``: a real folder of plain files only."""
+    return (entry.is_dir() and not entry.is_symlink()
+            and all(f.is_file() and not f.is_symlink() for f in entry.iterdir()))
 
 
 def check_folder(path: str | Path, where: str) -> Path:
@@ -109,7 +117,10 @@ def claim_folder(path: Path, names: Iterable[str], where: str) -> Path:
     check_folder(path, where)
     path.mkdir(parents=True, exist_ok=True)
     for old in listed(path) or ():
-        (path / old).unlink(missing_ok=True)
+        if old.endswith("/"):
+            shutil.rmtree(path / old, ignore_errors=True)
+        else:
+            (path / old).unlink(missing_ok=True)
     mark(path, names)
     return path
 
