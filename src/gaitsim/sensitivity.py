@@ -67,7 +67,7 @@ class SensitivitySettings:
 
     fraction: float = param(0.2, "1", 0.0, 1.0, "relative change of each parameter, down and "
                             "up (strictly between the bounds)")
-    duration: float = param(20.0, "s", 0.5, 600.0, "each walk")
+    duration: float = param(20.0, "s", 0.1, 600.0, "each walk")
 
     def __post_init__(self):
         check(self, "sensitivity.")

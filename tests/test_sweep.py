@@ -1,0 +1,107 @@
+"""The sweep runner (sweep.py): every run exactly once although a worker dies, on local
+processes and on a real dask.distributed cluster; a resumed sweep redoes nothing."""
+
+import json
+import multiprocessing
+import os
+import signal
+from dataclasses import asdict
+
+import pytest
+
+from gaitsim.body.subject import load_subject
+from gaitsim.common.errors import InputError
+from gaitsim.sensitivity import SensitivitySettings, run_case, tasks
+from gaitsim.sweep import RUNS, Sweep, open_folder
+
+WALK = {"subject": asdict(load_subject()), "pattern": None}
+
+
+def _tasks(names, duration=0.4):
+    return tasks(WALK, names, SensitivitySettings(fraction=0.2, duration=duration))
+
+
+class _KillOnce:
+    """A progress log that kills one worker process when the first run is reported."""
+
+    def __init__(self, pids):
+        self.pids, self.killed, self.lines = pids, None, []
+
+    def write(self, text):
+        self.lines.append(text)
+        if self.killed is None and "/" in text:
+            pid = self.pids()[0]
+            os.kill(pid, signal.SIGKILL)
+            self.killed = pid
+
+    def flush(self):
+        pass
+
+
+def _assert_each_once(results, todo, folder):
+    assert list(results) == list(todo)
+    assert all(r["status"] == "complete" for r in results.values())
+    files = sorted(p.name for p in (folder / RUNS).iterdir())
+    assert files == sorted(f"{k}.json" for k in todo)
+    for key, task in todo.items():
+        stored = json.loads((folder / RUNS / f"{key}.json").read_text())
+        assert stored["task"] == json.loads(json.dumps(task))
+        assert stored["result"] == results[key]
+
+
+def test_resumed_sweep_runs_only_what_is_missing(tmp_path, compiled):
+    folder = tmp_path / "sweep"
+    first = _tasks(["contact.k"])
+    open_folder(folder, {"kind": "test"}, (), "--out")
+    sweep = Sweep(run_case, workers=2, folder=folder)
+    done = sweep.map(first)
+    assert sorted(sweep.ran) == sorted(first)
+    more = _tasks(["contact.k", "contact.mu"])
+    again = sweep.map(more)
+    assert sorted(sweep.ran) == ["contact.mu+", "contact.mu-"]
+    assert {k: again[k] for k in first} == done
+    _assert_each_once(again, more, folder)
+
+
+def test_a_different_sweep_in_the_folder_is_refused(tmp_path):
+    folder = tmp_path / "sweep"
+    open_folder(folder, {"kind": "one"}, (), "--out")
+    with pytest.raises(InputError, match="another sweep"):
+        open_folder(folder, {"kind": "two"}, (), "--out")
+    assert open_folder(folder, {"kind": "one"}, (), "--out") == folder
+
+
+def test_a_local_worker_killed_mid_sweep_loses_nothing(tmp_path, compiled):
+    folder = tmp_path / "sweep"
+    todo = _tasks(["contact.k", "contact.mu", "contact.h"])
+    open_folder(folder, {"kind": "test"}, (), "--out")
+    log = _KillOnce(lambda: [p.pid for p in multiprocessing.active_children()])
+    results = Sweep(run_case, workers=2, folder=folder, log=log).map(todo)
+    assert log.killed is not None
+    assert any("a worker died" in line for line in log.lines)
+    _assert_each_once(results, todo, folder)
+
+
+def test_a_dask_worker_killed_mid_sweep_loses_nothing(tmp_path, compiled):
+    distributed = pytest.importorskip("distributed")
+    folder = tmp_path / "sweep"
+    todo = _tasks(["contact.k", "contact.mu", "contact.h"])
+    open_folder(folder, {"kind": "test"}, (), "--out")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            log = _KillOnce(lambda: sorted(client.run(os.getpid).values()))
+            sweep = Sweep(run_case, scheduler=cluster.scheduler_address, folder=folder, log=log)
+            try:
+                results = sweep.map(todo)
+            finally:
+                sweep.close()
+    assert log.killed is not None
+    _assert_each_once(results, todo, folder)
+
+
+def test_a_scheduler_that_does_not_answer_is_bad_input():
+    with pytest.raises(InputError, match="does not answer"):
+        Sweep(run_case, scheduler="tcp://127.0.0.1:9")
+    with pytest.raises(InputError, match="scheduler address"):
+        Sweep(run_case, scheduler="127.0.0.1:8786")
