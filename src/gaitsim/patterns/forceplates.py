@@ -34,6 +34,8 @@ class ForcePlates:
     ground_height: float
     forces: dict[str, np.ndarray] | None = None  # foot -> (n, 3)
     warnings: tuple[str, ...] = ()  # where the file was read by its contents (measurements.py)
+    cop: dict[str, np.ndarray] | None = None  # foot -> (n, 3) [m], ours, z above the ground
+    free_moment: dict[str, np.ndarray] | None = None  # foot -> (n,) [N m] about the vertical
 
 
 def read_force_plates(path: str | Path) -> ForcePlates:
@@ -46,21 +48,38 @@ def read_force_plates(path: str | Path) -> ForcePlates:
                   for s in SIDES}
     except InputError:
         forces = None
-    return ForcePlates(table.path, table.time, vertical, _ground_height(table, vertical), forces,
-                       table.warnings)
+    ground = _ground_height(table, vertical)
+    return ForcePlates(table.path, table.time, vertical, ground, forces, table.warnings,
+                       *_wrench(table, ground))
 
 
-def _column(table: Table, side: str, component: str) -> str:
-    """The one force column of a foot ending in ``_vy`` (or ``_py``), found by its side word."""
+def _wrench(table: Table, ground: float) -> tuple:
+    """Each foot's centre of pressure (ours: x, -Z, Y - ground) and free moment (the torque
+    about the lab's vertical, Y), or None for a file without them (meaningless while a foot is
+    unloaded)."""
+    try:
+        cop = {s: np.column_stack([table.column(_column(table, s, "px")),
+                                   -table.column(_column(table, s, "pz")),
+                                   table.column(_column(table, s, "py")) - ground])
+               for s in SIDES}
+        moment = {s: table.column(_column(table, s, "y", "torque")) for s in SIDES}
+    except InputError:
+        return None, None
+    return cop, moment
+
+
+def _column(table: Table, side: str, component: str, kind: str = "force") -> str:
+    """The one force (or torque) column of a foot ending in ``_vy`` (or ``_py``, ``_y``),
+    found by its side word."""
     found = [n for n in table.columns
-             if n.endswith(f"_{component}") and "force" in n
+             if n.endswith(f"_{component}") and kind in n
              and any(w in n.split("_") for w in SIDE_WORDS[side])]
     if len(found) != 1:
         foot = "right" if side == "r" else "left"
         what = "no" if not found else f"{len(found)} ({', '.join(found)})"
-        raise InputError(f"{what} {foot}-foot force column ending in _{component}: expected a "
-                         f"name like ground_force_{side}_{component} or "
-                         f"{foot}_foot_force_{component}",
+        raise InputError(f"{what} {foot}-foot {kind} column ending in _{component}: expected "
+                         f"a name like ground_{kind}_{side}_{component} or "
+                         f"{foot}_foot_{kind}_{component}",
                          file=table.path, where=f"line {table.names_line}")
     return found[0]
 
