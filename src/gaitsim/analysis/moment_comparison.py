@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from gaitsim.analysis.validation import POINTS, normalised, windows
+from gaitsim.analysis.trial_inverse import MeasuredInverse
+from gaitsim.analysis.validation import POINTS, VALIDATE_SKIP, normalised, windows
 from gaitsim.body.skeleton import REVOLUTE_NAMES
+from gaitsim.common.errors import InputError
+from gaitsim.simulate.result import Result
 
 
 def heel_strikes(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> np.ndarray:
@@ -75,3 +78,25 @@ def residual_rms(t: np.ndarray, root: np.ndarray, strikes: np.ndarray, weight: f
             "force_magnitude_percent_bw": 100 * magnitude / weight,
             "moments_nm": dict(zip(("yaw", "pitch", "roll"), rms[3:].tolist())),
             "cycles": len(spans)}
+
+
+def against_simulation(measured: MeasuredInverse, result: Result,
+                       skip_before: float = VALIDATE_SKIP) -> dict:
+    """The comparison of a measured trial's inverse dynamics with a simulated walk's driving +
+    virtual torques (its cycles starting after skip_before [s]): per joint figures, both mean
+    curves [N m], the cycles used and the measured root residual."""
+    moments = measured.moments
+    id_mean, id_cycles = cycle_mean(moments.t, moments.joints, measured.right_strikes)
+    strikes = heel_strikes(result.t, result.grf[:, 0, 2], skip_before)
+    torques = result.driving_torques + result.virtual_torques
+    sim_mean, sim_cycles = cycle_mean(result.t, torques, strikes)
+    if not id_cycles or not sim_cycles:
+        which = "measured trial" if not id_cycles else "simulation"
+        raise InputError(f"the {which} has no complete right gait cycle (heel strike to heel "
+                         "strike) to average", where="motion" if not id_cycles else "duration")
+    return {"joints": compare_moments(id_mean, sim_mean),
+            "cycles": {"measured": id_cycles, "simulated": sim_cycles},
+            "residual": residual_rms(moments.t, moments.root, measured.right_strikes,
+                                     measured.weight),
+            "measured_mass_kg": measured.subject.segment_mass,
+            "measured_mean_nm": id_mean, "simulated_mean_nm": sim_mean}

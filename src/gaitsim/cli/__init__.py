@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gaitsim.cli import fit, options, robust, run, seeing, tools
+from gaitsim.cli import fit, inverse, options, robust, run, seeing, tools
 from gaitsim.common import interrupts
 from gaitsim.common.errors import InputError
 
@@ -20,6 +20,7 @@ def parser() -> argparse.ArgumentParser:
     tools.add_parsers(sub)
     robust.add_parser(sub)
     seeing.add_parsers(sub)
+    inverse.add_parser(sub)
     return top
 
 
