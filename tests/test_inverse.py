@@ -130,6 +130,15 @@ def test_subject01_residual_is_small_beside_the_weight(subject01):
     assert abs(m.moments.root[inside, 2].mean()) < 0.02 * m.weight
 
 
+def test_subject01_on_the_toes_foot_gives_the_rigid_foot_s_moments(subject01):
+    """The toes foot is the paper foot cut in two: with the MTPs held at 0 and the plates on the
+    rear foot, the joints' moments are the same, and the MTPs carry only the toes' weight."""
+    toes = measured_inverse(foot="toes")
+    np.testing.assert_allclose(toes.moments.joints, subject01.moments.joints, atol=1e-8)
+    assert toes.moments.mtp.shape[1] == 2
+    assert 0.0 < np.abs(toes.moments.mtp).max() < 2.0
+
+
 @pytest.mark.parametrize("argv, named", [
     (["--motion", "nowhere.mot", "--grf", "{grf}", "--mass", "70", "--height", "1.8"],
      "nowhere.mot"),

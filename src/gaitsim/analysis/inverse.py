@@ -97,18 +97,6 @@ class InverseDynamics:
         tau = self._rigid(q, qdot, qddot) - ca.gradient(power, qdot)
         return ca.Function("inverse_feet", [q, qdot, qddot, force, cop, free], [tau]).expand()
 
-    def point_jacobian(self, foot: int) -> ca.Function:
-        """(q, point (3, world)) -> the Jacobian (3 x n_q) of the foot's material point there,
-        for checks."""
-        q, qdot, _ = self._symbols
-        point = ca.MX.sym("p", 3)
-        pos, _, jac, _ = self.model.contact_kinematics(q, qdot)
-        omega = self.model.biorbd.segmentAngularVelocity(
-            q, qdot, self.foot_segments[foot]).to_mx()
-        a = ANCHORS[foot]
-        v = jac[a] @ qdot + ca.cross(omega, point - pos[:, a])
-        return ca.Function("point_jacobian", [q, point], [ca.jacobian(v, qdot)])
-
 
 def _segment_index(model: Model, name: str) -> int:
     names = [model.biorbd.segment(i).name().to_string() for i in range(model.biorbd.nbSegment())]

@@ -1,10 +1,12 @@
-"""Per-foot force-plate records: the ground reaction force and the ground's height.
+"""Per-foot force-plate records: the ground reaction force, its centre of pressure and free
+moment, and the ground's height.
 
 Column names follow OpenSim's per-foot external loads: ``ground_force_r_vx``, ``_vy``,
 ``_vz`` or ``right_foot_force_vx`` ... (force, N, in OpenSim's lab axes: X forward, Y up, Z
-right) and ``..._py`` (centre of pressure height, m).  The centre of pressure is meaningless
-while a foot is unloaded, so it is read only where the vertical force exceeds the contact
-threshold.
+right), ``..._px``, ``_py``, ``_pz`` (centre of pressure, m) and ``..._torque_y`` (the free
+moment about the vertical, N m), where the file has them.  The centre of pressure is
+meaningless while a foot is unloaded, so it is used only where the vertical force exceeds the
+contact threshold.
 """
 
 from __future__ import annotations
