@@ -18,9 +18,9 @@ def test_one_generation_from_the_shipped_gains(compiled):
     assert len(found["history"]) == 1 and found["cost"] >= 0.0
     for name, value in found["gains"].items():
         assert TUNABLE[name][0] <= value <= TUNABLE[name][1]
-    tuning._setup(None, settings)  # the same judgement, in this process
+    worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
     z = np.array([np.log(found["gains"][name] / found["start"][name]) for name in TUNABLE])
-    assert tuning.cost(z) == pytest.approx(found["cost"], rel=1e-6)
+    assert tuning.cost(z, worker) == pytest.approx(found["cost"], rel=1e-6)  # in this process
 
 
 def test_candidates_walk_every_pattern_given(trials, tmp_path, capsys):

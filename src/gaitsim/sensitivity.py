@@ -70,10 +70,10 @@ class SensitivitySettings:
     duration: float = param(20.0, "s", 0.1, 600.0, "each walk")
 
     def __post_init__(self):
-        check(self, "sensitivity.")
         if not 0.0 < self.fraction < 1.0:
             raise InputError(f"must lie strictly between 0 and 1, got {self.fraction!r}",
                              where="fraction")
+        check(self)
 
 
 def tasks(walk: dict, names: list[str], settings: SensitivitySettings) -> dict[str, dict]:

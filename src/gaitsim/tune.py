@@ -17,24 +17,24 @@ import contextlib
 import io
 import json
 import os
-import signal
 import sys
 import time
-from dataclasses import dataclass, replace
-from multiprocessing import get_context
+from dataclasses import asdict, dataclass, replace
+from functools import cache
 
 import cma
 import numpy as np
 
 from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VALIDATE_SKIP,
                                          against_plates)
-from gaitsim.body.subject import Subject, load_subject
+from gaitsim.body.subject import Subject, load_subject, subject_from_dict
 from gaitsim.common import interrupts
 from gaitsim.common.atomic import write_text
 from gaitsim.common.parameters import check, param
 from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.simulate import IntegratorSettings
+from gaitsim.sweep import Sweep
 from gaitsim.walk import Walk
 from gaitsim.walking import TUNABLE, tuned_gains, walk_parameters
 
@@ -43,9 +43,6 @@ FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the wal
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
 DEVIATION_WEIGHT = 10.0  # per m of RMS trunk position error (and per rad of yaw error)
 TUNE_PLATES_UNTIL = 7.5  # s: the shipped plates' stances tuned on start before this (6 + 6)
-
-_worker: dict = {}
-
 
 @dataclass(frozen=True)
 class TuneSettings:
@@ -96,12 +93,21 @@ def _walks(subject, settings: TuneSettings) -> dict:
             | {str(path): Walk(subject, pattern=path) for path in settings.patterns})
 
 
-def _setup(subject_path, settings: TuneSettings) -> None:
-    """Each worker compiles nothing: it loads the cached models once, and fits the pattern and
-    the start to each body and stiffness k walked (the static penetration depends on it), as a
-    walk with that k does.  Ctrl-C is the parent's to handle: workers ignore it."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    subject = _subject(subject_path)
+def tuning_key(subject: Subject, settings: TuneSettings) -> str:
+    """A tuning as its workers receive it: subject and settings as JSON."""
+    return json.dumps({"subject": asdict(subject), "settings": asdict(settings)}, sort_keys=True)
+
+
+@cache
+def prepared(key: str) -> dict:
+    """What a worker needs for the candidates of one tuning (key: its subject and settings as
+    JSON), made once per process: the cached models loaded, and the pattern and the start
+    fitted to each body and stiffness k walked (the static penetration depends on it), as a walk
+    with that k does."""
+    spec = json.loads(key)
+    subject = subject_from_dict(spec["subject"])
+    settings = TuneSettings(**{k: tuple(tuple(x) if isinstance(x, list) else x for x in v)
+                               if isinstance(v, list) else v for k, v in spec["settings"].items()})
     nominal = walk_parameters()
     ks = {nominal.contact.k * f for name, f in settings.variations if name == "k"}
     starts = {}
@@ -112,27 +118,34 @@ def _setup(subject_path, settings: TuneSettings) -> None:
                 start = walk.varied(replace(nominal, contact=replace(nominal.contact, k=k)))
                 start.compiled, start.x0  # noqa: B018 (load and fit once)
                 starts[body, k] = start
-    _worker.update(starts=starts, settings=settings, reference=tuned_gains(subject.foot_model),
-                   plates=read_force_plates(DEFAULT_PLATES))
+    return {"starts": starts, "settings": settings,
+            "reference": tuned_gains(subject.foot_model),
+            "plates": read_force_plates(DEFAULT_PLATES)}
 
 
-def cost(z: np.ndarray) -> float:
+def candidate_cost(task: dict) -> dict:
+    """One candidate's cost, as a sweep runs it (task: z, and the tuning's key)."""
+    return {"cost": cost(np.asarray(task["z"]), prepared(task["tuning"]))}
+
+
+def cost(z: np.ndarray, worker: dict) -> float:
     """One candidate's cost: the mean over the nominal walk, the contact variations and the
-    scaled subjects."""
-    params = walk_parameters(_gains(z, _worker["reference"]))
-    settings: TuneSettings = _worker["settings"]
+    scaled subjects (worker: what :func:`prepared` made)."""
+    params = walk_parameters(_gains(z, worker["reference"]))
+    settings: TuneSettings = worker["settings"]
     runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
         name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
     runs += [(tuple(body), params) for body in settings.subjects]
     runs += [(str(path), params) for path in settings.patterns]
-    return float(np.mean([_walk_cost(body, p, grf=i == 0) for i, (body, p) in enumerate(runs)]))
+    return float(np.mean([_walk_cost(worker, body, p, grf=i == 0)
+                          for i, (body, p) in enumerate(runs)]))
 
 
-def _walk_cost(body, params, grf: bool = False) -> float:
+def _walk_cost(worker: dict, body, params, grf: bool = False) -> float:
     """Fall, external effort and deviation of one walk of a body (None: the subject), its
     gains scaled to that body (walking/scaling.py); with ``grf``, its GRF error too."""
-    s: TuneSettings = _worker["settings"]
-    walk = _worker["starts"][body, params.contact.k].varied(params)
+    s: TuneSettings = worker["settings"]
+    walk = worker["starts"][body, params.contact.k].varied(params)
     result = walk.run(s.duration, IntegratorSettings(rtol=s.rtol, atol=s.rtol))
     lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
     effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / walk.weight
@@ -141,7 +154,7 @@ def _walk_cost(body, params, grf: bool = False) -> float:
     failed = 1.0 if result.status == "failed" else 0.0
     cost = FALL_WEIGHT * (lost + failed) + EFFORT_WEIGHT * effort + DEVIATION_WEIGHT * deviation
     if grf and s.grf_weight > 0:
-        cost += s.grf_weight * grf_error(result, walk.weight, _worker["plates"])
+        cost += s.grf_weight * grf_error(result, walk.weight, worker["plates"])
     return float(cost)
 
 
@@ -159,9 +172,12 @@ def grf_error(result, weight: float, plates) -> float:
 
 
 def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: int | None = None,
-         log=sys.stderr) -> dict:
-    """Run CMA-ES; return the best gains with the history of how they were found."""
+         log=sys.stderr, scheduler: str | None = None) -> dict:
+    """Run CMA-ES, each generation's candidates on the sweep runner (local processes, or the
+    dask cluster at ``scheduler``); return the best gains with the history of how they were
+    found."""
     subject = _subject(subject_path)
+    tuning = tuning_key(subject, settings)
     for walk in _walks(subject, settings).values():
         walk.compiled  # noqa: B018 (build the caches once, before the workers)
     workers = workers or os.cpu_count() or 1
@@ -170,12 +186,15 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
     history, status = [], "complete"
-    with get_context("spawn").Pool(workers, _setup, (subject, settings)) as pool:
+    sweep = Sweep(candidate_cost, scheduler, workers, log=log)
+    try:
         try:
             while not es.stop():
                 start = time.perf_counter()
                 candidates = es.ask()
-                costs = pool.map(cost, candidates)
+                found = sweep.map({f"g{es.countiter + 1}c{i}": {"z": z.tolist(), "tuning": tuning}
+                                   for i, z in enumerate(candidates)})
+                costs = [run["cost"] for run in found.values()]
                 es.tell(candidates, costs)
                 history.append({"generation": es.countiter, "best": min(costs),
                                 "median": float(np.median(costs))})
@@ -185,11 +204,13 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
             if not history:
                 raise
             status = f"interrupted by {stop} after {len(history)} generations"
+    finally:
+        sweep.close()
     best = es.result.xbest
     return {"format": FORMAT, "status": status, "gains": _gains(best, shipped),
             "cost": float(es.result.fbest), "history": history, "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
-                       "workers": workers, "weights": {"fall": FALL_WEIGHT,
+                       "workers": scheduler or workers, "weights": {"fall": FALL_WEIGHT,
                                                        "effort": EFFORT_WEIGHT,
                                                        "deviation": DEVIATION_WEIGHT,
                                                        "grf": settings.grf_weight},

@@ -14,7 +14,7 @@ from gaitsim.simulate import IntegratorSettings
 
 EXIT_FAILED = 1  # a run that failed or fell; nothing sound to validate
 # Fields the library checks that an option of the same name sets: its errors name the option.
-OPTION_FIELDS = ("height", "mass", "support", "replay")
+OPTION_FIELDS = ("height", "mass", "support", "replay", "fraction")
 
 
 def as_option(err: InputError) -> InputError:

@@ -50,6 +50,8 @@ def add_parsers(sub) -> None:
     tuning.add_argument("--popsize", type=int, default=8, help="candidates per generation (8)")
     tuning.add_argument("--seed", type=int, default=1, help="random seed (1)")
     tuning.add_argument("--workers", type=int, help="processes (default: one per core)")
+    tuning.add_argument("--scheduler", help="a dask.distributed scheduler's address "
+                        "(tcp://host:8786) to run the candidates on; default: local processes")
     tuning.add_argument("--scaled", help="scaled subjects each candidate also walks, "
                         "HEIGHTxMASS in m and kg, comma-separated, or none (default: "
                         "TuneSettings.subjects, 1.55x50,1.95x95,1.90x110)")
@@ -104,7 +106,7 @@ def tune_command(args) -> int:
                          where="--workers")
     check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
     found = tune(with_foot(load_subject(args.subject), args.foot), settings,
-                 args.workers)
+                 args.workers, scheduler=args.scheduler)
     write(found, args.out)
     print(f"best cost {found['cost']:.3f}: " + ", ".join(
         f"{k} {v:.4g}" for k, v in found["gains"].items()))

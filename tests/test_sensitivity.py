@@ -1,0 +1,83 @@
+"""gaitsim sensitivity: each parameter of the five groups changed by exactly its factor and
+nothing else, the command's folder (resumed), and its bad input."""
+
+import json
+from dataclasses import asdict
+
+import pytest
+
+from gaitsim.body.subject import load_subject
+from gaitsim.cli import main
+from gaitsim.common.errors import InputError
+from gaitsim.sensitivity import GROUPS, PARAMETERS, _nominal, _value, changed_walk, select
+
+WALK = {"subject": asdict(load_subject()), "pattern": None}
+
+
+def _everything(walk, settings) -> dict:
+    """Every catalogued parameter's value on a walk (integrator ones from the settings)."""
+    out = {}
+    for name in PARAMETERS:
+        group, _, field = name.partition(".")
+        out[name] = getattr(settings, field) if group == "integrator" else _value(walk, name)
+    return out
+
+
+def test_every_parameter_changes_by_its_factor_and_alone():
+    nominal = _nominal(json.dumps(WALK, sort_keys=True))
+    assert {PARAMETERS[n] for n in PARAMETERS} == set(GROUPS)
+    assert len(PARAMETERS) == 3 + 18 + 6 + 4 + 12 + 16
+    before = _everything(nominal, changed_walk(nominal, "integrator.rtol", 1.0)[1])
+    for name in PARAMETERS:
+        walk, settings = changed_walk(nominal, name, 1.2)
+        after = _everything(walk, settings)
+        assert after[name] == pytest.approx(1.2 * before[name], rel=1e-12), name
+        assert before[name] != 0.0, name
+        others = {n: v for n, v in after.items() if n != name}
+        assert others == {n: v for n, v in before.items() if n != name}, name
+
+
+def test_a_segment_change_is_the_body_s_not_its_controller_s():
+    nominal = _nominal(json.dumps(WALK, sort_keys=True))
+    heavier, _ = changed_walk(nominal, "body.thigh.density", 1.2)
+    assert heavier.subject.segment_mass > nominal.subject.segment_mass
+    assert heavier.params == nominal.params
+
+
+def test_names_and_groups():
+    assert select("contact") == [n for n, g in PARAMETERS.items() if g == "contact"]
+    assert select("contact.k, driving.kappa.knee_flexion") == ["contact.k",
+                                                               "driving.kappa.knee_flexion"]
+    with pytest.raises(InputError, match="no parameter or group 'contact.stiffness'"):
+        select("contact.k,contact.stiffness")
+
+
+def test_the_command_writes_its_tables_and_resumes(tmp_path, capsys, compiled):
+    out = tmp_path / "sens"
+    argv = ["sensitivity", "--parameters", "contact.k,stabilisers.delta_y", "--duration", "3",
+            "--workers", "2", "--out", str(out)]
+    assert main(argv) == 0
+    assert "5 runs now, 0 taken from earlier" in capsys.readouterr().out
+    found = json.loads((out / "sensitivity.json").read_text())
+    assert [r["parameter"] for r in found["rows"]] == ["contact.k", "stabilisers.delta_y"]
+    assert found["nominal"]["status"] == "complete" and found["nominal"]["walked_s"] == 3.0
+    assert len((out / "sensitivity.csv").read_text().splitlines()) == 1 + 5
+    assert "| contact.k | 1.5e+04 |" in (out / "sensitivity.md").read_text()
+    assert (out / "tornado_speed_m_per_s.png").stat().st_size > 10_000
+    tables = {n: (out / n).read_bytes() for n in ("sensitivity.json", "sensitivity.csv")}
+    assert main(argv) == 0
+    assert "0 runs now, 5 taken from earlier" in capsys.readouterr().out
+    assert tables == {n: (out / n).read_bytes() for n in tables}  # the same, bit for bit
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--parameters", "contact.kk"], "no parameter or group 'contact.kk'"),
+    (["--fraction", "0"], "strictly between 0 and 1"),
+    (["--fraction", "1.5"], "strictly between 0 and 1"),
+    (["--scheduler", "tcp://127.0.0.1:9"], "does not answer"),
+])
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, extra, message):
+    out = tmp_path / "sens"
+    assert main(["sensitivity", "--duration", "1", "--out", str(out), *extra]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
