@@ -1,51 +1,182 @@
-"""Benchmark: the default 10 s walk at the default tolerance, and its convergence.
+"""Benchmark: the default 10 s walk against MuJoCo on the same body, where the time goes, and
+the tolerance's convergence.
 
-Prints wall time and real-time factor at the default rtol = atol, and how much the vertical GRF
-changes when the tolerances are ten times tighter (largest difference over the walk, as a
-percentage of the peak): the paper changed its integrator settings until results stayed the
-same.  Ten times looser is the baseline the ratio of wall times is against.  Targets
-(issue 4): >= 100x real time on one core, GRF change < 1 % of its peak.
+Prints, in one process:
+- gaitsim's real-time factor with results at 1 kHz (best of --repeat), and where its time goes:
+  the right-hand side, the Newton Jacobian (both timed by CasADi inside CVODES), CVODES with
+  its dense LU solves (the rest of the integrator calls), the output path (the outputs
+  function over the samples, and making the results), and Python around them;
+- MuJoCo's real-time factor for the same body (the MJCF export with contact) and duration: its
+  own integrator (1 ms, implicitfast) with PD position actuators of the same gains following
+  the same gait pattern, qpos, qvel and the actuators' and constraints' forces copied every
+  step; and the ratio of the two (issue 15's target: gaitsim at least MuJoCo's, aiming at 100x
+  real time);
+- how much the vertical GRF changes when the tolerances are ten times tighter (largest
+  difference over the walk, % of the peak): the tolerance must keep it under 1 %.
 
-    python benchmarks/walk.py [--duration 10] [--height H --mass M]
+    python benchmarks/walk.py [--duration 10] [--repeat 3] [--json FILE]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import platform
+import time
 
+import mujoco
 import numpy as np
 
 import gaitsim
+from gaitsim.body.skeleton import COORDINATES, N_Q
+from gaitsim.dynamics.build import CompiledModel
+from gaitsim.export.mujoco import mjcf_text
+from gaitsim.simulate import run as run_module
+from gaitsim.simulate import solver
+
+
+class Timed:
+    """Wall time of the integrator calls with CasADi's own RHS and Jacobian times inside them,
+    and of the outputs function, gathered while a walk runs."""
+
+    def __init__(self):
+        self.integrator = self.rhs = self.jacobian = self.outputs = 0.0
+        self._integrate, self._outputs = run_module.integrate_chunk, CompiledModel.evaluate_outputs
+
+    def __enter__(self):
+        def integrate(compiled, x0, p, samples, dt, settings):
+            start = time.perf_counter()
+            out = self._integrate(compiled, x0, p, samples, dt, settings)
+            self.integrator += time.perf_counter() - start
+            stats = solver._integrator(compiled, samples, dt, settings).stats()
+            self.rhs += stats["t_wall_daeF"]
+            self.jacobian += stats["t_wall_jacF"]
+            return out
+
+        def outputs(compiled, t, x, p):
+            start = time.perf_counter()
+            out = self._outputs(compiled, t, x, p)
+            self.outputs += time.perf_counter() - start
+            return out
+
+        run_module.integrate_chunk, CompiledModel.evaluate_outputs = integrate, outputs
+        return self
+
+    def __exit__(self, *exc):
+        run_module.integrate_chunk, CompiledModel.evaluate_outputs = self._integrate, self._outputs
+
+
+def gaitsim_walk(walk, duration, settings, repeat):
+    """The best of ``repeat`` walks (results at 1 kHz, in memory) and its time's breakdown."""
+    walk.run(0.1, settings)  # warm up: the integrator is built once per grid
+    best = None
+    for _ in range(repeat):
+        with Timed() as timed:
+            start = time.perf_counter()
+            result = walk.run(duration, settings)
+            wall = time.perf_counter() - start
+        if best is None or wall < best[0]:
+            best = (wall, result, timed)
+    wall, result, timed = best
+    parts = {"rhs": timed.rhs, "jacobian": timed.jacobian,
+             "cvodes_and_linear_solves": timed.integrator - timed.rhs - timed.jacobian,
+             "outputs": timed.outputs,
+             "python_and_results": wall - timed.integrator - timed.outputs}
+    return wall, result, parts
+
+
+def mujoco_walk(walk, duration, repeat):
+    """The same body in MuJoCo following the same pattern: wall time of the best run."""
+    subject, params, pattern = walk.subject, walk.params, walk.pattern
+    kappa, nu = params.driving.kappa(), params.driving.nu()
+    acts = "".join(f'<position joint="{c}" kp="{kp}" kv="{kv}"/>'
+                   for c, kp, kv in zip(COORDINATES[6:], kappa, nu))
+    xml = mjcf_text(subject, contact=True).replace(
+        "</mujoco>", f"<actuator>{acts}</actuator></mujoco>")
+    model = mujoco.MjModel.from_xml_string(xml)
+    model.opt.timestep = 1e-3
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    data = mujoco.MjData(model)
+    steps = int(round(duration / model.opt.timestep))
+    times = model.opt.timestep * np.arange(1, steps + 1)
+    x0 = np.asarray(walk.x0)
+
+    def run():
+        mujoco.mj_resetData(model, data)
+        data.qpos[:], data.qvel[:] = x0[:N_Q], x0[N_Q:]
+        targets = np.asarray(pattern.value(times))[:, 6:N_Q]  # the pattern, as gaitsim's
+        qpos, qvel = np.empty((steps, model.nq)), np.empty((steps, model.nv))
+        forces = np.empty((steps, model.nu)), np.empty((steps, model.nv))
+        for i in range(steps):
+            data.ctrl[:] = targets[i]
+            mujoco.mj_step(model, data)
+            qpos[i], qvel[i] = data.qpos, data.qvel
+            forces[0][i], forces[1][i] = data.actuator_force, data.qfrc_constraint
+        return qpos
+
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        run()
+        best = min(best, time.perf_counter() - start)
+    return best, steps
+
+
+def convergence(walk, duration, default):
+    """The vertical GRF's largest change [% of its peak] with ten times tighter tolerances."""
+    tighter = float(f"{default * 0.1:g}")
+    runs = [walk.run(duration, gaitsim.IntegratorSettings(rtol=tol, atol=tol))
+            for tol in (default, tighter)]
+    n = min(len(r.t) for r in runs)
+    base, tight = (r.grf[:n, :, 2] for r in runs)
+    return tighter, float(100 * np.max(np.abs(base - tight)) / np.max(np.abs(tight)))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=10.0)
-    ap.add_argument("--height", type=float, help="scale the body to this height [m]")
-    ap.add_argument("--mass", type=float, help="scale the body to this mass [kg]")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
-    walk = gaitsim.Walk(height=args.height, mass=args.mass)
-    default = gaitsim.IntegratorSettings().rtol
-    tighter, looser = (float(f"{default * f:g}") for f in (0.1, 10))  # 5e-7, not 5e-6 / 10
-    runs = {}
-    for tol in (default, tighter, looser):
-        settings = gaitsim.IntegratorSettings(rtol=tol, atol=tol)
-        walk.run(0.1, settings)  # warm up: the integrator is built once per grid
-        result = walk.run(args.duration, settings)
-        runs[tol] = result
-        simulated = result.t[-1] - result.t[0]
-        print(f"rtol = atol = {tol:g}: {result.status}, {simulated:.2f} s in "
-              f"{result.wall_seconds:.2f} s wall = {simulated / result.wall_seconds:.1f}x real "
-              f"time, {result.solver_stats['nsteps']} steps, "
-              f"{result.solver_stats['n_call_jacF']} Jacobians")
-    base = runs[default].grf[:, :, 2]
-    for other in (tighter, looser):
-        grf = runs[other].grf[:, :, 2]
-        n = min(len(base), len(grf))
-        change = np.max(np.abs(base[:n] - grf[:n])) / np.max(np.abs(grf[:n]))
-        print(f"GRF change, rtol {default:g} -> {other:g}: {100 * change:.4f} % of the peak")
-    print(f"ratio of wall times {default:g} / {looser:g}: "
-          f"{runs[default].wall_seconds / runs[looser].wall_seconds:.2f}")
+    walk = gaitsim.Walk()
+    settings = gaitsim.IntegratorSettings()
+    wall, result, parts = gaitsim_walk(walk, args.duration, settings, args.repeat)
+    simulated = float(result.t[-1] - result.t[0])
+    stats = result.solver_stats
+    mj_wall, mj_steps = mujoco_walk(walk, args.duration, args.repeat)
+    tighter, change = convergence(walk, args.duration, settings.rtol)
+    figures = {
+        "duration_s": simulated, "status": result.status,
+        "gaitsim": {"wall_s": wall, "real_time_factor": simulated / wall,
+                    "sample_rate_hz": settings.sample_rate, "rtol": settings.rtol,
+                    "steps": stats["nsteps"], "rhs_evaluations": stats["nfevals"],
+                    "jacobians": stats["n_call_jacF"], "error_test_failures": stats["netfails"],
+                    "us_per_step": 1e6 * wall / stats["nsteps"],
+                    "breakdown_s": parts},
+        "mujoco": {"wall_s": mj_wall, "real_time_factor": args.duration / mj_wall,
+                   "steps": mj_steps, "timestep_s": 1e-3, "integrator": "implicitfast",
+                   "version": mujoco.__version__},
+        "ratio_gaitsim_over_mujoco": (simulated / wall) / (args.duration / mj_wall),
+        "grf_change_percent_of_peak": {"rtol": tighter, "value": change},
+        "machine": {"processor": platform.processor() or platform.machine(),
+                    "python": platform.python_version()},
+    }
+    g, m = figures["gaitsim"], figures["mujoco"]
+    print(f"gaitsim: {simulated:.2f} s walk ({result.status}) in {wall:.3f} s = "
+          f"{g['real_time_factor']:.1f}x real time, results at {settings.sample_rate:g} Hz; "
+          f"{g['steps']} steps, {g['rhs_evaluations']} RHS, {g['jacobians']} Jacobians, "
+          f"{g['error_test_failures']} error-test failures, {g['us_per_step']:.1f} us a step")
+    for name, seconds in parts.items():
+        print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
+    print(f"MuJoCo {m['version']} (1 ms, implicitfast): {args.duration:g} s in {mj_wall:.3f} s = "
+          f"{m['real_time_factor']:.1f}x real time")
+    print(f"ratio gaitsim / MuJoCo: {figures['ratio_gaitsim_over_mujoco']:.2f}")
+    print(f"GRF change, rtol {settings.rtol:g} -> {tighter:g}: {change:.4f} % of the peak")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as out:
+            json.dump(figures, out, indent=1, sort_keys=True)
+            out.write("\n")
+        print(f"wrote {args.json}")
 
 
 if __name__ == "__main__":
