@@ -81,3 +81,29 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, extra, message):
     assert main(["sensitivity", "--duration", "1", "--out", str(out), *extra]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_grid_walks_every_combination_and_resumes(tmp_path, capsys, compiled):
+    out = tmp_path / "grid"
+    argv = ["sweep", "--vary", "contact.k=0.9,1.1", "--vary", "stabilisers.delta=0.5,1,2",
+            "--duration", "1", "--workers", "2", "--out", str(out)]
+    assert main(argv) == 0
+    assert "7 runs now" in capsys.readouterr().out
+    rows = json.loads((out / "grid.json").read_text())["runs"]
+    assert [r["run"] for r in rows][:2] == ["nominal", "contact.k=0.9_stabilisers.delta=0.5"]
+    assert {(r["factors"]["contact.k"], r["factors"]["stabilisers.delta"])
+            for r in rows[1:]} == {(k, d) for k in (0.9, 1.1) for d in (0.5, 1.0, 2.0)}
+    assert (out / "grid.png").stat().st_size > 10_000
+    assert main(argv) == 0
+    assert "0 runs now, 7 taken from earlier" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("vary, message", [
+    ("contact.kk=1,2", "expected NAME=F1,F2"), ("contact.k", "expected NAME=F1,F2"),
+    ("contact.k=1,-2", "must be positive numbers"), ("contact.k=a", "must be positive numbers"),
+])
+def test_a_bad_grid_exits_2_and_writes_nothing(tmp_path, capsys, vary, message):
+    out = tmp_path / "grid"
+    assert main(["sweep", "--vary", vary, "--duration", "1", "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()

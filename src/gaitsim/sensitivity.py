@@ -80,11 +80,11 @@ def tasks(walk: dict, names: list[str], settings: SensitivitySettings) -> dict[s
     """The nominal walk and each parameter at 1 -/+ fraction, by run key.  walk: the subject
     as a dict (dataclasses.asdict) and the pattern file (None: the default)."""
     base = {"walk": walk, "duration": settings.duration}
-    out = {"nominal": base | {"parameter": None, "factor": 1.0}}
+    out = {"nominal": base | {"changes": []}}
     f = settings.fraction
     for name in names:
         for sign, factor in (("-", 1.0 - f), ("+", 1.0 + f)):
-            out[f"{name}{sign}"] = base | {"parameter": name, "factor": factor}
+            out[f"{name}{sign}"] = base | {"changes": [[name, factor]]}
     return out
 
 
@@ -132,10 +132,11 @@ def _gain(params, name: str) -> float:
     return getattr(params.support.components[component], gain)
 
 
-def changed_walk(walk: Walk, name: str, factor: float) -> tuple[Walk, IntegratorSettings]:
-    """The nominal walk with one parameter multiplied by factor, and its integrator settings."""
+def changed_walk(walk: Walk, name: str, factor: float,
+                 settings: IntegratorSettings = IntegratorSettings()
+                 ) -> tuple[Walk, IntegratorSettings]:
+    """A walk (and its integrator settings) with one parameter multiplied by factor."""
     kind, _, rest = name.partition(".")
-    settings = IntegratorSettings()
     if kind == "integrator":
         return walk, replace(settings, **{rest: getattr(settings, rest) * factor})
     if kind in ("body", "points"):
@@ -178,12 +179,11 @@ def _changed_subject(subject, kind: str, rest: str, factor: float):
 
 
 def run_case(task: dict) -> dict:
-    """One run of the sweep (a worker's function): the changed walk and its effects."""
-    walk = _nominal(json.dumps(task["walk"], sort_keys=True))
-    if task["parameter"] is not None:
-        walk, settings = changed_walk(walk, task["parameter"], task["factor"])
-    else:
-        settings = IntegratorSettings()
+    """One run of a sweep (a worker's function): the nominal walk with the task's changes,
+    [name, factor] pairs applied in order, and its effects."""
+    walk, settings = _nominal(json.dumps(task["walk"], sort_keys=True)), IntegratorSettings()
+    for name, factor in task["changes"]:
+        walk, settings = changed_walk(walk, name, factor, settings)
     result = walk.run(task["duration"], settings)
     return walk_effects(result, result.summary())
 

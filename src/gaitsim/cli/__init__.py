@@ -20,7 +20,7 @@ def parser() -> argparse.ArgumentParser:
     tools.add_parsers(sub)
     robust.add_parser(sub)
     seeing.add_parsers(sub)
-    sensitive.add_parser(sub)
+    sensitive.add_parsers(sub)
     inverse.add_parser(sub)
     return top
 

@@ -1,5 +1,6 @@
-"""`gaitsim sensitivity`: the table, the tornado charts and every run, in an output folder;
-runs on local processes or on a dask cluster (--scheduler), resumable."""
+"""`gaitsim sensitivity` (the table, the tornado charts and every run) and `gaitsim sweep` (a
+user's grid of parameter changes), in an output folder; on local processes or on a dask
+cluster (--scheduler), resumable."""
 
 from __future__ import annotations
 
@@ -12,21 +13,36 @@ from gaitsim.cli import options
 from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_folder
+from gaitsim.grid import grid_csv, grid_table, grid_tasks, parse_axis
 from gaitsim.sensitivity import GROUPS, PARAMETERS, SensitivitySettings, run_case, select, table, \
     tasks
 from gaitsim.sweep import Sweep, open_folder
+from gaitsim.viz.grid import grid_figure
 from gaitsim.viz.sensitivity import csv_text, markdown, tornado
 
 TABLES = ("sensitivity.json", "sensitivity.csv", "sensitivity.md")
 CHARTS = tuple(f"tornado_{e}.png" for e in EFFECTS)
+GRID = ("grid.json", "grid.csv", "grid.png")
 
 
-def add_parser(sub) -> None:
-    s = sub.add_parser("sensitivity", help="the paper's sensitivity study: every parameter "
-                       "changed one at a time, effects tabled and charted")
+def _walk_options(s) -> None:
     s.add_argument("--subject", help="subject TOML (default: the average male)")
     options.add_body(s)
     s.add_argument("--pattern", help="gait pattern JSON (default: the shipped one)")
+
+
+def _sweep_options(s, out: str) -> None:
+    s.add_argument("--scheduler", help="a dask.distributed scheduler's address "
+                   "(tcp://host:8786); default: local processes")
+    s.add_argument("--workers", type=int, help="local processes (default: one per core)")
+    s.add_argument("--out", default=out, help="output folder; a folder of the same sweep is "
+                   "resumed")
+
+
+def add_parsers(sub) -> None:
+    s = sub.add_parser("sensitivity", help="the paper's sensitivity study: every parameter "
+                       "changed one at a time, effects tabled and charted")
+    _walk_options(s)
     d = SensitivitySettings()
     s.add_argument("--fraction", type=float, default=d.fraction,
                    help=f"relative change down and up, in (0, 1) ({d.fraction:g})")
@@ -35,12 +51,41 @@ def add_parser(sub) -> None:
     s.add_argument("--parameters", help=f"comma-separated names or groups ({', '.join(GROUPS)}); "
                    "default: all")
     s.add_argument("--list", action="store_true", help="print every parameter and exit")
-    s.add_argument("--scheduler", help="a dask.distributed scheduler's address "
-                   "(tcp://host:8786); default: local processes")
-    s.add_argument("--workers", type=int, help="local processes (default: one per core)")
-    s.add_argument("--out", default="results/sensitivity", help="output folder; a folder of "
-                   "the same sweep is resumed")
+    _sweep_options(s, "results/sensitivity")
     s.set_defaults(func=command)
+    g = sub.add_parser("sweep", help="a grid of parameter changes: every combination walked, "
+                       "its effects in a table and a figure")
+    _walk_options(g)
+    g.add_argument("--vary", action="append", required=True, metavar="NAME=F1,F2,...",
+                   help="a parameter (`gaitsim sensitivity --list`) and the factors it takes; "
+                   "repeat for more axes")
+    g.add_argument("--duration", type=float, default=d.duration,
+                   help=f"each walk [s] ({d.duration:g})")
+    _sweep_options(g, "results/sweep")
+    g.set_defaults(func=sweep_command)
+
+
+def _checked(args) -> tuple[dict, Path]:
+    """The walk's description and the output folder, checked before any work."""
+    if args.workers is not None and not 1 <= args.workers <= 1024:
+        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
+                         where="--workers")
+    if args.pattern is not None and not Path(args.pattern).is_file():
+        raise InputError("no such file", file=args.pattern, where="--pattern")
+    walk = {"subject": asdict(options.subject(args)),
+            "pattern": None if args.pattern is None else str(Path(args.pattern).resolve())}
+    return walk, check_folder(Path(args.out), "--out")
+
+
+def _swept(args, kind: str, todo: dict, outputs: tuple[str, ...]) -> tuple[dict, Path, Sweep]:
+    """Every run of todo, from the folder where done before."""
+    out = Path(args.out)
+    sweep = Sweep(run_case, args.scheduler, args.workers)  # a silent scheduler: exit 2 here
+    try:
+        sweep.folder = open_folder(out, {"kind": kind, "tasks": todo}, outputs, "--out")
+        return sweep.map(todo), out, sweep
+    finally:
+        sweep.close()
 
 
 def command(args) -> int:
@@ -50,22 +95,8 @@ def command(args) -> int:
     names = select(args.parameters)
     settings = SensitivitySettings(fraction=args.fraction, duration=options.duration(
         args.duration))
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
-                         where="--workers")
-    if args.pattern is not None and not Path(args.pattern).is_file():
-        raise InputError("no such file", file=args.pattern, where="--pattern")
-    walk = {"subject": asdict(options.subject(args)),
-            "pattern": None if args.pattern is None else str(Path(args.pattern).resolve())}
-    out = check_folder(Path(args.out), "--out")
-    sweep = Sweep(run_case, args.scheduler, args.workers)  # a silent scheduler: exit 2 here
-    try:
-        todo = tasks(walk, names, settings)
-        sweep.folder = open_folder(out, {"kind": "sensitivity", "tasks": todo},
-                                   TABLES + CHARTS, "--out")
-        runs = sweep.map(todo)
-    finally:
-        sweep.close()
+    walk, _ = _checked(args)
+    runs, out, sweep = _swept(args, "sensitivity", tasks(walk, names, settings), TABLES + CHARTS)
     found = table(runs, names, walk, settings.fraction)
     write_text(out / TABLES[0], json.dumps(found, indent=1, sort_keys=True) + "\n")
     write_text(out / TABLES[1], csv_text(found, EFFECTS))
@@ -76,5 +107,21 @@ def command(args) -> int:
         if figure is not None:
             write_png(figure, out / chart)
     print(f"wrote {out}: {', '.join(TABLES)} and the tornado charts; {len(sweep.ran)} runs now, "
+          f"{len(runs) - len(sweep.ran)} taken from earlier")
+    return 0
+
+
+def sweep_command(args) -> int:
+    axes = [parse_axis(text) for text in args.vary]
+    walk, _ = _checked(args)
+    todo = grid_tasks(walk, axes, options.duration(args.duration))
+    runs, out, sweep = _swept(args, "grid", todo, GRID)
+    names = [n for n, _ in axes]
+    rows = grid_table(runs, todo)
+    write_text(out / GRID[0], json.dumps({"format": "gaitsim-grid/1", "axes": dict(axes),
+                                          "runs": rows}, indent=1, sort_keys=True) + "\n")
+    write_text(out / GRID[1], grid_csv(rows, names))
+    write_png(grid_figure(rows, names), out / GRID[2])
+    print(f"wrote {out}: {', '.join(GRID)}; {len(sweep.ran)} runs now, "
           f"{len(runs) - len(sweep.ran)} taken from earlier")
     return 0

@@ -24,19 +24,22 @@ def tornado(table: dict, effect: str, unit: str, description: str) -> Figure | N
     percent = 100 * table["fraction"]
     fig = Figure(figsize=(8, 0.35 * len(rows) + 1.6), layout="constrained")
     ax = fig.add_subplot()
+    labelled = set()
     for i, row in enumerate(rows):
         for side, offset, colour, label in (("low", -0.2, "tab:blue", f"-{percent:g} %"),
                                             ("high", 0.2, "tab:red", f"+{percent:g} %")):
             value = row[side][effect]
             if value is not None:
                 ax.barh(i + offset, value - nominal, left=nominal, height=0.38, color=colour,
-                        alpha=0.8, label=label if i == len(rows) - 1 else None)
+                        alpha=0.8, label=None if side in labelled else label)
+                labelled.add(side)
             if row[f"{side}_status"] != "complete":
                 ax.text(nominal, i + offset, f" {row[side + '_status']}", fontsize=7,
                         va="center", color="0.2")
     ax.axvline(nominal, color="0.2", lw=1.0)
     ax.set_yticks(range(len(rows)), [r["parameter"] for r in rows], fontsize=8)
-    ax.set_xlabel(f"{description} [{unit}]  (nominal {nominal:.4g})", fontsize=9)
+    ax.set_xlabel(f"{description} [{unit}]\n(bars from the nominal walk's {nominal:.4g}; "
+                  "'fell': that walk fell)", fontsize=9)
     ax.set_title(f"Sensitivity of the {effect}: each parameter -/+{percent:g} %", fontsize=10)
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(alpha=0.3, axis="x")
