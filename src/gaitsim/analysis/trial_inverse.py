@@ -17,7 +17,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.signal import butter, filtfilt
 
 from gaitsim.analysis.inverse import InverseDynamics, Moments, from_wrenches
 from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES, windows
@@ -80,8 +79,10 @@ def low_pass(t: np.ndarray, values: np.ndarray, cutoff: float) -> np.ndarray:
     if cutoff >= rate / 2:
         raise InputError(f"cut-off {cutoff:g} Hz is not below half the sampling rate "
                          f"({rate:g} Hz)", where="cutoff")
-    b, a = butter(2, cutoff / (rate / 2))
-    return filtfilt(b, a, values, axis=0)
+    from scipy import signal  # noqa: PLC0415 (0.5 s to import; every command's start paid it)
+
+    b, a = signal.butter(2, cutoff / (rate / 2))
+    return signal.filtfilt(b, a, values, axis=0)
 
 
 def measured_inverse(motion: str | Path = DEFAULT_MOTION, grf: str | Path = DEFAULT_PLATES,
