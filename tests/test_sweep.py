@@ -5,6 +5,9 @@ import json
 import multiprocessing
 import os
 import signal
+import subprocess
+import sys
+import time
 from dataclasses import asdict
 
 import pytest
@@ -105,3 +108,28 @@ def test_a_scheduler_that_does_not_answer_is_bad_input():
         Sweep(run_case, scheduler="tcp://127.0.0.1:9")
     with pytest.raises(InputError, match="scheduler address"):
         Sweep(run_case, scheduler="127.0.0.1:8786")
+
+
+@pytest.mark.acceptance
+def test_an_interrupted_sensitivity_study_keeps_its_runs_and_resumes(tmp_path, compiled):
+    """Ctrl-C ends the command with 130 and no traceback; the runs finished are kept, and the
+    same command on the same folder takes them and does only the others."""
+    out = tmp_path / "sens"
+    argv = [sys.executable, "-m", "gaitsim.cli", "sensitivity", "--parameters", "contact",  # 21 runs
+            "--duration", "1.5", "--workers", "2", "--out", str(out)]
+    study = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             cwd=tmp_path)
+    end = time.monotonic() + 300
+    while time.monotonic() < end and len(list((out / RUNS).glob("*.json"))
+                                         if (out / RUNS).is_dir() else []) < 2:
+        time.sleep(0.05)
+    study.send_signal(signal.SIGINT)
+    _, stderr = study.communicate(timeout=300)
+    assert study.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    kept = {p.name for p in (out / RUNS).glob("*.json")}
+    assert 2 <= len(kept) < 21 and not (out / "sensitivity.json").exists()
+    again = subprocess.run(argv, capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    assert again.returncode == 0, again.stderr
+    assert f"{21 - len(kept)} runs now, {len(kept)} taken from earlier" in again.stdout
+    assert len(list((out / RUNS).glob("*.json"))) == 21
