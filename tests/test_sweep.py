@@ -56,11 +56,11 @@ def test_resumed_sweep_runs_only_what_is_missing(tmp_path, compiled):
     folder = tmp_path / "sweep"
     first = _tasks(["contact.k"])
     open_folder(folder, {"kind": "test"}, (), "--out")
-    sweep = Sweep(run_case, workers=2, folder=folder)
-    done = sweep.map(first)
-    assert sorted(sweep.ran) == sorted(first)
-    more = _tasks(["contact.k", "contact.mu"])
-    again = sweep.map(more)
+    with Sweep(run_case, workers=2, folder=folder) as sweep:
+        done = sweep.map(first)
+        assert sorted(sweep.ran) == sorted(first)
+        more = _tasks(["contact.k", "contact.mu"])
+        again = sweep.map(more)
     assert sorted(sweep.ran) == ["contact.mu+", "contact.mu-"]
     assert {k: again[k] for k in first} == done
     _assert_each_once(again, more, folder)
@@ -79,7 +79,8 @@ def test_a_local_worker_killed_mid_sweep_loses_nothing(tmp_path, compiled):
     todo = _tasks(["contact.k", "contact.mu", "contact.h"])
     open_folder(folder, {"kind": "test"}, (), "--out")
     log = _KillOnce(lambda: [p.pid for p in multiprocessing.active_children()])
-    results = Sweep(run_case, workers=2, folder=folder, log=log).map(todo)
+    with Sweep(run_case, workers=2, folder=folder, log=log) as sweep:
+        results = sweep.map(todo)
     assert log.killed is not None
     assert any("a worker died" in line for line in log.lines)
     _assert_each_once(results, todo, folder)

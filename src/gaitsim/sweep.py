@@ -59,6 +59,7 @@ class Sweep:
         self.workers = workers or os.cpu_count() or 1
         self.ran: list[str] = []  # keys computed by the last map, in order of completion
         self._client = _connect(scheduler) if scheduler else None
+        self._pool: ProcessPoolExecutor | None = None
 
     def map(self, tasks: dict[str, Any]) -> dict[str, dict]:
         """Every task's result, by key: those already in the folder read back, the rest run."""
@@ -77,7 +78,15 @@ class Sweep:
                   file=self.log)
         return {k: done[k] for k in tasks}
 
+    def __enter__(self) -> "Sweep":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
     def close(self) -> None:
+        """End the worker processes, or the connection to the cluster."""
+        self._shutdown()
         if self._client is not None:
             self._client.close()
 
@@ -102,33 +111,41 @@ class Sweep:
                        json.dumps({"task": _plain(task), "result": result}, sort_keys=True) + "\n")
 
     def _local(self, todo: dict):
-        """Local processes; a pool broken by a dying worker is made anew for the runs lost."""
+        """Local processes, kept between maps; a pool broken by a dying worker is made anew
+        for the runs lost."""
         tries = dict.fromkeys(todo, 0)
         while todo:
-            with ProcessPoolExecutor(min(self.workers, len(todo)), get_context("spawn"),
-                                     initializer=_ignore_interrupts) as pool:
-                futures = {pool.submit(self.fn, task): key for key, task in todo.items()}
-                try:
-                    pending = set(futures)
-                    while pending:
-                        finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                        for future in finished:
-                            key = futures[future]
-                            try:
-                                result = future.result()
-                            except BrokenProcessPool:
-                                continue
-                            todo.pop(key)
-                            yield key, result
-                except BaseException:
-                    pool.shutdown(wait=False, cancel_futures=True)
-                    raise
-            for key in todo:
-                tries[key] += 1
-                if tries[key] > RETRIES:
-                    raise RuntimeError(f"run {key} was lost with its worker {tries[key]} times")
+            if self._pool is None:
+                self._pool = ProcessPoolExecutor(self.workers, get_context("spawn"),
+                                                 initializer=_ignore_interrupts)
+            futures = {self._pool.submit(self.fn, task): key for key, task in todo.items()}
+            try:
+                pending = set(futures)
+                while pending:
+                    finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for future in finished:
+                        try:
+                            result = future.result()
+                        except BrokenProcessPool:
+                            continue
+                        yield futures[future], result
+                        todo.pop(futures[future])
+            except BaseException:
+                self._shutdown()
+                raise
             if todo:
+                self._shutdown()
+                for key in todo:
+                    tries[key] += 1
+                    if tries[key] > RETRIES:
+                        raise RuntimeError(f"run {key} was lost with its worker {tries[key]} "
+                                           "times")
                 print(f"a worker died: {len(todo)} runs start again", file=self.log)
+
+    def _shutdown(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
 
     def _dask(self, todo: dict):
         """The cluster's workers; the scheduler re-runs what a dying worker held."""

@@ -186,8 +186,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
     history, status = [], "complete"
-    sweep = Sweep(candidate_cost, scheduler, workers, log=log)
-    try:
+    with Sweep(candidate_cost, scheduler, workers, log=log) as sweep:
         try:
             while not es.stop():
                 start = time.perf_counter()
@@ -204,8 +203,6 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
             if not history:
                 raise
             status = f"interrupted by {stop} after {len(history)} generations"
-    finally:
-        sweep.close()
     best = es.result.xbest
     return {"format": FORMAT, "status": status, "gains": _gains(best, shipped),
             "cost": float(es.result.fbest), "history": history, "start": shipped,

@@ -80,12 +80,9 @@ def _checked(args) -> tuple[dict, Path]:
 def _swept(args, kind: str, todo: dict, outputs: tuple[str, ...]) -> tuple[dict, Path, Sweep]:
     """Every run of todo, from the folder where done before."""
     out = Path(args.out)
-    sweep = Sweep(run_case, args.scheduler, args.workers)  # a silent scheduler: exit 2 here
-    try:
+    with Sweep(run_case, args.scheduler, args.workers) as sweep:  # a silent scheduler: exit 2
         sweep.folder = open_folder(out, {"kind": kind, "tasks": todo}, outputs, "--out")
         return sweep.map(todo), out, sweep
-    finally:
-        sweep.close()
 
 
 def command(args) -> int:
