@@ -22,7 +22,6 @@ import time
 from dataclasses import asdict, dataclass, replace
 from functools import cache
 
-import cma
 import numpy as np
 
 from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VALIDATE_SKIP,
@@ -182,6 +181,8 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
         walk.compiled  # noqa: B018 (build the caches once, before the workers)
     workers = workers or os.cpu_count() or 1
     shipped = tuned_gains(subject.foot_model)  # the search goes on from the shipped result
+    import cma  # noqa: PLC0415 (0.45 s to import, with scipy.stats: every command's start paid it)
+
     es = cma.CMAEvolutionStrategy(np.zeros(len(TUNABLE)), settings.sigma,
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
