@@ -134,3 +134,14 @@ def test_an_interrupted_sensitivity_study_keeps_its_runs_and_resumes(tmp_path, c
     assert again.returncode == 0, again.stderr
     assert f"{21 - len(kept)} runs now, {len(kept)} taken from earlier" in again.stdout
     assert len(list((out / RUNS).glob("*.json"))) == 21
+
+
+def test_a_script_without_the_main_guard_is_told_so(tmp_path):
+    """Spawned workers import the main script again; unguarded, it starts sweeps in them."""
+    script = tmp_path / "unguarded.py"
+    script.write_text("from gaitsim.sensitivity import run_case\nfrom gaitsim.sweep import Sweep\n"
+                      "Sweep(run_case, workers=1).map({'a': {}})\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          cwd=tmp_path, timeout=300)
+    assert done.returncode != 0
+    assert 'if __name__ == "__main__":' in done.stderr.splitlines()[-1]

@@ -35,6 +35,8 @@ MANIFEST = "sweep.json"
 RUNS = "runs"
 RETRIES = 2             # times a run lost with its worker process is started again
 CONNECT_TIMEOUT = 10.0  # s to wait for a dask scheduler to answer
+NOTHING_RAN = ("; no run finished: worker processes import the main script again, so a script "
+               "that starts a sweep must do it under `if __name__ == \"__main__\":`")
 KEY = re.compile(r"^[A-Za-z0-9_.+=-]{1,120}$")
 
 
@@ -139,7 +141,7 @@ class Sweep:
                     tries[key] += 1
                     if tries[key] > RETRIES:
                         raise RuntimeError(f"run {key} was lost with its worker {tries[key]} "
-                                           "times")
+                                           f"times{'' if self.ran else NOTHING_RAN}")
                 print(f"a worker died: {len(todo)} runs start again", file=self.log)
 
     def _shutdown(self) -> None:
