@@ -1,6 +1,7 @@
 """The sweep runner (sweep.py): every run exactly once although a worker dies, on local
 processes and on a real dask.distributed cluster; a resumed sweep redoes nothing."""
 
+import io
 import json
 import multiprocessing
 import os
@@ -93,15 +94,26 @@ def test_a_dask_worker_killed_mid_sweep_loses_nothing(tmp_path, compiled):
     open_folder(folder, {"kind": "test"}, (), "--out")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:
-        with distributed.Client(cluster) as client:
-            log = _KillOnce(lambda: sorted(client.run(os.getpid).values()))
-            sweep = Sweep(run_case, scheduler=cluster.scheduler_address, folder=folder, log=log)
-            try:
-                results = sweep.map(todo)
-            finally:
-                sweep.close()
+        log = _KillOnce(lambda: sorted(n.process.pid for n in cluster.workers.values()))
+        with Sweep(run_case, scheduler=cluster.scheduler_address, folder=folder,
+                   log=log) as sweep:
+            results = sweep.map(todo)
     assert log.killed is not None
     _assert_each_once(results, todo, folder)
+
+
+def test_a_sweep_beside_the_user_s_own_dask_client(tmp_path, compiled):
+    """A default client of the user's in the process is not the sweep's: its futures are
+    waited for on the sweep's own client's loop."""
+    distributed = pytest.importorskip("distributed")
+    todo = _tasks(["contact.k"])
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        with distributed.Client(cluster), Sweep(run_case, scheduler=cluster.scheduler_address,
+                                                 log=io.StringIO()) as sweep:
+            results = sweep.map(todo)
+    assert list(results) == list(todo)
+    assert all(r["status"] == "complete" for r in results.values())
 
 
 def test_a_scheduler_that_does_not_answer_is_bad_input():

@@ -20,6 +20,7 @@ import re
 import signal
 import sys
 import time
+import uuid
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
@@ -66,7 +67,7 @@ class Sweep:
     def map(self, tasks: dict[str, Any]) -> dict[str, dict]:
         """Every task's result, by key: those already in the folder read back, the rest run."""
         _key_check(tasks)
-        done = {k: v for k, v in self._stored(tasks).items()}
+        done = self._stored(tasks)
         todo = {k: t for k, t in tasks.items() if k not in done}
         self.ran, start = [], time.perf_counter()
         if done:
@@ -103,7 +104,7 @@ class Sweep:
                 doc = json.loads(path.read_text(encoding="utf-8"))
             except (OSError, ValueError):
                 continue  # not there, or not complete: run it
-            if doc.get("task") == _plain(task):
+            if isinstance(doc, dict) and doc.get("task") == _plain(task) and "result" in doc:
                 out[key] = doc["result"]
         return out
 
@@ -151,11 +152,13 @@ class Sweep:
 
     def _dask(self, todo: dict):
         """The cluster's workers; the scheduler re-runs what a dying worker held."""
-        from distributed import as_completed  # noqa: PLC0415 (dask is needed with a scheduler)
-        futures = {self._client.submit(self.fn, task, key=f"gaitsim-{key}", pure=False): key
+        from distributed import as_completed  # noqa: PLC0415 (0.4 s: only with a scheduler)
+
+        prefix = f"gaitsim-{uuid.uuid4().hex[:12]}"  # other sweeps on the cluster have other keys
+        futures = {self._client.submit(self.fn, task, key=f"{prefix}-{key}", pure=False): key
                    for key, task in todo.items()}
         try:
-            for future in as_completed(list(futures)):
+            for future in as_completed(list(futures), loop=self._client.loop):
                 yield futures[future], future.result()
         except BaseException:
             self._client.cancel(list(futures))
@@ -164,11 +167,8 @@ class Sweep:
 
 def _connect(address: str):
     """A client of the dask scheduler at address; InputError when it does not answer."""
-    try:
-        from distributed import Client  # noqa: PLC0415 (needed with a scheduler only)
-    except ImportError as err:
-        raise InputError("needs the dask.distributed package: pip install 'gaitsim[dask]'",
-                         where="--scheduler") from err
+    from distributed import Client  # noqa: PLC0415 (0.4 s to import: only with a scheduler)
+
     if not re.match(r"^(tcp|tls|inproc|ws|wss)://", address):
         raise InputError(f"expected a scheduler address like tcp://host:8786, got {address!r}",
                          where="--scheduler")
