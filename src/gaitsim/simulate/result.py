@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import platform
 from dataclasses import dataclass, field, fields, is_dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from importlib import metadata
 
 import numpy as np
@@ -19,6 +19,12 @@ POINT_NAMES = tuple(f"{p}_{s}" for s in FEET for p in CONTACT_POINTS)
 
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages that decide the numbers."""
+    return dict(_versions())
+
+
+@cache
+def _versions() -> dict[str, str]:
+    """versions(), read once: the packages' metadata costs 2 ms a run."""
     out = {"python": platform.python_version()}
     for pkg in ("gaitsim", "casadi", "biorbd-casadi", "numpy"):
         try:

@@ -20,12 +20,15 @@ from gaitsim.dynamics import LAYOUT, CompiledModel
 from gaitsim.simulate.settings import IntegratorSettings
 
 LINEAR_SOLVER = "lapacklu"
+COUNTED = ("n_call_", "t_")  # CasADi's own counters and timings: they add up over a buffer's
+# evaluations (CVODES's counters, nsteps and the like, start again at each)
 STAT_KEYS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
              "n_call_jacF")
 
 
 def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: IntegratorSettings):
-    """A CVODES integrator over ``samples`` steps of dt from t = 0, built once and reused."""
+    """A CVODES integrator over ``samples`` steps of dt from t = 0, built once and reused, and
+    bound to arrays (:class:`_Bound`)."""
     key = (samples, dt, settings.rtol, settings.atol, settings.max_step, settings.max_steps)
     if key not in compiled.integrators:
         per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
@@ -33,8 +36,49 @@ def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: Inte
                 "max_step_size": settings.max_step, "max_num_steps": per_sample,
                 "linear_solver": LINEAR_SOLVER}
         grid = dt * np.arange(1, samples + 1)
-        compiled.integrators[key] = ca.integrator("cvodes", "cvodes", compiled.dae, 0.0, grid, opts)
+        compiled.integrators[key] = _Bound(ca.integrator("cvodes", "cvodes", compiled.dae, 0.0,
+                                                         grid, opts))
     return compiled.integrators[key]
+
+
+class _Bound:
+    """An integrator evaluated over preallocated arrays through CasADi's function buffer:
+    the states come back without a conversion from CasADi's matrices (6 ms of a 47 ms chunk
+    of 500 samples), the values the same to the bit."""
+
+    def __init__(self, integrator: ca.Function):
+        self.integrator = integrator
+        f = integrator
+        self.inputs = [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
+        self.outputs = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]
+        self.buffer, self.evaluate = f.buffer()
+        for i, array in enumerate(self.inputs):
+            self.buffer.set_arg(i, memoryview(array))
+        for i, array in enumerate(self.outputs):
+            self.buffer.set_res(i, memoryview(array))
+        self.x0, self.p = self.inputs[f.index_in("x0")], self.inputs[f.index_in("p")]
+        self.xf = self.outputs[f.index_out("xf")]
+        self._before: dict = {}  # the buffer's counters add up over its evaluations
+
+    def __call__(self, x0: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """The states at the grid's samples (samples x n); CVODES's failures raise."""
+        self._before = self._totals()
+        self.x0[:], self.p[:] = x0, p
+        self.evaluate()
+        return self.xf.reshape(-1, len(x0)).copy()
+
+    def _totals(self) -> dict:
+        try:
+            return self.buffer.stats()
+        except RuntimeError:  # not evaluated yet
+            return {}
+
+    def stats(self) -> dict:
+        """CVODES's counters and CasADi's timings of the last evaluation (CasADi's, COUNTED:
+        the buffer's totals less those before it)."""
+        now = self._totals()
+        return {k: v - self._before.get(k, 0) if k.startswith(COUNTED) else v
+                for k, v in now.items() if isinstance(v, (int, float))}
 
 
 FLAGS = {
@@ -89,7 +133,7 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
     error = None
     with _solver_messages() as said:
         try:
-            x = np.array(integrator(x0=x0, p=p)["xf"]).T
+            x = integrator(x0, p)
         except RuntimeError as err:
             error = err
     stats = {key: int(integrator.stats().get(key, 0)) for key in STAT_KEYS}
