@@ -16,6 +16,7 @@ import numpy as np
 
 import gaitsim
 from conftest import REPO
+from gaitsim.dynamics import pack_parameters
 
 REFERENCE = REPO / "tests" / "data" / "walk_2s_reference.npz"
 
@@ -28,3 +29,21 @@ def test_the_default_walk_matches_its_reference(compiled):
     np.testing.assert_allclose(states[:, 0], reference[:, 0], rtol=0, atol=1e-12)
     np.testing.assert_allclose(states[:, 1:22], reference[:, 1:22], rtol=0, atol=2e-4)
     np.testing.assert_allclose(states[:, 22:], reference[:, 22:], rtol=0, atol=1e-2)
+
+
+def test_the_default_walk_s_ground_forces_match_the_reference_s(compiled):
+    """The vertical ground reaction forces of the reference's states (the output function at
+    them) against today's walk: within 0.1 % of their peak (issue 15's bound for the speed
+    work; measured 0.012 % on another machine than the reference's).  1 % changes of k, mu,
+    the knee's kappa and delta_y move them 1.4, 2.1, 0.35 and 0.14 %; of the trunk's nu,
+    0.063 % (the states' test above sees that one)."""
+    walk = gaitsim.Walk()
+    result = walk.run(2.0)
+    reference = np.load(REFERENCE)["states"]
+    forces = walk.compiled.evaluate_outputs(reference[:, 0], reference[:, 1:],
+                                            pack_parameters(walk.params, walk.pattern, 0.0))
+    feet = lambda fz: np.stack([fz[:, :5].sum(axis=1), fz[:, 5:].sum(axis=1)], axis=1)
+    expected = feet(forces["forces"][:, :, 2])
+    now = feet(result.point_forces[::10, :, 2])
+    assert np.max(expected) > 500.0  # the walk stands on its feet
+    assert np.max(np.abs(now - expected)) < 1e-3 * np.max(np.abs(expected))
