@@ -58,7 +58,7 @@ class Sweep:
 
     def __init__(self, fn: Callable[[Any], dict], scheduler: str | None = None,
                  workers: int | None = None, folder: Path | None = None, log=sys.stderr):
-        self.fn, self.scheduler, self.folder, self.log = fn, scheduler, folder, log
+        self.fn, self.folder, self.log = fn, folder, log
         self.workers = workers or os.cpu_count() or 1
         self.ran: list[str] = []  # keys computed by the last map, in order of completion
         self._client = _connect(scheduler) if scheduler else None

@@ -30,9 +30,8 @@ class _Sums:
     """Sums over the samples of one stride: time, root coordinates, squared support wrench,
     and the joints' work (analysis/energy.py)."""
 
-    def __init__(self, x: float):
+    def __init__(self):
         self.n, self.t, self.q, self.support_sq = 0, 0.0, np.zeros(6), np.zeros(6)
-        self.x = x  # the trunk's forward position at the stride's heel strike
         self.work = StrideWork()
 
     def add(self, t, q, support, power, dt, torque) -> None:
@@ -92,7 +91,7 @@ class Strides:
             self.works.append(done.work)
         self.strikes.append(time)
         self.strike_x.append(x)
-        self.current = _Sums(x)
+        self.current = _Sums()
 
     def summary(self, pattern, status: str = "complete", message: str = "") -> dict:
         """The walk's figures: every length in m, angle in degrees, force in N, torque in N m.

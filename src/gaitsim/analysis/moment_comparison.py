@@ -13,16 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from gaitsim.analysis.trial_inverse import MeasuredInverse
-from gaitsim.analysis.validation import POINTS, VALIDATE_SKIP, normalised, windows
+from gaitsim.analysis.validation import POINTS, VALIDATE_SKIP, normalised, stance_starts
 from gaitsim.body.skeleton import REVOLUTE_NAMES
 from gaitsim.common.errors import InputError
 from gaitsim.simulate.result import Result
-
-
-def heel_strikes(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> np.ndarray:
-    """Times [s] at which the vertical force fz [N] rises above the threshold (every complete
-    stance's start after skip_before)."""
-    return np.array([a for a, _ in windows(t, fz, skip_before)])
 
 
 def cycles(t: np.ndarray, strikes: np.ndarray) -> list[tuple[float, float]]:
@@ -87,7 +81,7 @@ def against_simulation(measured: MeasuredInverse, result: Result,
     curves [N m], the cycles used and the measured root residual."""
     moments = measured.moments
     id_mean, id_cycles = cycle_mean(moments.t, moments.joints, measured.right_strikes)
-    strikes = heel_strikes(result.t, result.grf[:, 0, 2], skip_before)
+    strikes = stance_starts(result.t, result.grf[:, 0, 2], skip_before)
     torques = result.driving_torques + result.virtual_torques
     sim_mean, sim_cycles = cycle_mean(result.t, torques, strikes)
     if not id_cycles or not sim_cycles:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from gaitsim.analysis.inverse import InverseDynamics, Moments, from_wrenches
-from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES, windows
+from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES, stance_starts
 from gaitsim.body.skeleton import N_Q, SIDES
 from gaitsim.body.subject import Subject, load_subject, scale_subject, with_foot
 from gaitsim.common.errors import InputError
@@ -111,7 +111,7 @@ def measured_inverse(motion: str | Path = DEFAULT_MOTION, grf: str | Path = DEFA
     qddot = np.gradient(qdot, t, axis=0)
     force, cop, free = _wrenches(plates, t, filtering.force_cutoff)
     moments = from_wrenches(t, q, qdot, qddot, force, cop, free, model, InverseDynamics(model))
-    strikes = np.array([a for a, _ in windows(plates.time, plates.vertical["r"])])
+    strikes = stance_starts(plates.time, plates.vertical["r"])
     strikes = strikes[(strikes >= t[0]) & (strikes <= t[-1])]
     return MeasuredInverse(moments, q, qdot, qddot, force, cop, free, strikes, subject,
                            kin.path, plates.path)

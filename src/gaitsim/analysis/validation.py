@@ -41,6 +41,11 @@ def windows(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> list
     return out
 
 
+def stance_starts(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> np.ndarray:
+    """Times [s] at which each complete stance starts (the force's heel strikes)."""
+    return np.array([a for a, _ in windows(t, fz, skip_before)])
+
+
 def normalised(t: np.ndarray, values: np.ndarray, spans: list) -> np.ndarray:
     """values (n,) or (n, k) over each span, resampled at POINTS: (stances, POINTS[, k])."""
     values = np.asarray(values, dtype=float)

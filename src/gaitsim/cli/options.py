@@ -77,6 +77,14 @@ def duration(value: float) -> float:
     return value
 
 
+def workers(value: int | None) -> int | None:
+    """--workers: a number of processes, or None for one per core."""
+    if value is not None and not 1 <= value <= 1024:
+        raise InputError(f"must be a number of processes from 1 to 1024, got {value}",
+                         where="--workers")
+    return value
+
+
 def support(text: str | None) -> list[str] | None:
     """--support "x,y" -> ["x", "y"]; "none" -> []; absent -> None (the walk's own)."""
     if text is None:

@@ -51,9 +51,7 @@ def command(args) -> int:
     if not phases or not all(0.0 <= p < 1.0 for p in phases):
         raise InputError(f"expected percentages from 0 to under 100, got {args.phases!r}",
                          where="--phases")
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
-                         where="--workers")
+    options.workers(args.workers)
     settings = RobustnessSettings(duration=args.duration, push_duration=args.push_duration,
                                   max_impulse=args.max_impulse, bisections=args.bisections,
                                   directions=directions, phases=phases)

@@ -65,24 +65,23 @@ def add_parsers(sub) -> None:
     g.set_defaults(func=sweep_command)
 
 
-def _checked(args) -> tuple[dict, Path]:
-    """The walk's description and the output folder, checked before any work."""
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
-                         where="--workers")
+def _checked(args) -> dict:
+    """The walk's description, it and the output folder checked before any work."""
+    options.workers(args.workers)
     if args.pattern is not None and not Path(args.pattern).is_file():
         raise InputError("no such file", file=args.pattern, where="--pattern")
     walk = {"subject": asdict(options.subject(args)),
             "pattern": None if args.pattern is None else str(Path(args.pattern).resolve())}
-    return walk, check_folder(Path(args.out), "--out")
+    check_folder(Path(args.out), "--out")
+    return walk
 
 
-def _swept(args, kind: str, todo: dict, outputs: tuple[str, ...]) -> tuple[dict, Path, Sweep]:
-    """Every run of todo, from the folder where done before."""
-    out = Path(args.out)
+def _swept(args, kind: str, todo: dict, outputs: tuple[str, ...]) -> tuple[dict, int]:
+    """Every run of todo, from the folder where done before, and how many ran now."""
     with Sweep(run_case, args.scheduler, args.workers) as sweep:  # a silent scheduler: exit 2
-        sweep.folder = open_folder(out, {"kind": kind, "tasks": todo}, outputs, "--out")
-        return sweep.map(todo), out, sweep
+        sweep.folder = open_folder(Path(args.out), {"kind": kind, "tasks": todo}, outputs,
+                                   "--out")
+        return sweep.map(todo), len(sweep.ran)
 
 
 def command(args) -> int:
@@ -92,8 +91,8 @@ def command(args) -> int:
     names = select(args.parameters)
     settings = SensitivitySettings(fraction=args.fraction, duration=options.duration(
         args.duration))
-    walk, _ = _checked(args)
-    runs, out, sweep = _swept(args, "sensitivity", tasks(walk, names, settings), TABLES + CHARTS)
+    walk, out = _checked(args), Path(args.out)
+    runs, ran = _swept(args, "sensitivity", tasks(walk, names, settings), TABLES + CHARTS)
     found = table(runs, names, walk, settings.fraction)
     write_text(out / TABLES[0], json.dumps(found, indent=1, sort_keys=True) + "\n")
     write_text(out / TABLES[1], csv_text(found, EFFECTS))
@@ -103,22 +102,21 @@ def command(args) -> int:
         figure = tornado(found, effect, unit, description)
         if figure is not None:
             write_png(figure, out / chart)
-    print(f"wrote {out}: {', '.join(TABLES)} and the tornado charts; {len(sweep.ran)} runs now, "
-          f"{len(runs) - len(sweep.ran)} taken from earlier")
+    print(f"wrote {out}: {', '.join(TABLES)} and the tornado charts; {ran} runs now, "
+          f"{len(runs) - ran} taken from earlier")
     return 0
 
 
 def sweep_command(args) -> int:
     axes = [parse_axis(text) for text in args.vary]
-    walk, _ = _checked(args)
+    walk, out = _checked(args), Path(args.out)
     todo = grid_tasks(walk, axes, options.duration(args.duration))
-    runs, out, sweep = _swept(args, "grid", todo, GRID)
+    runs, ran = _swept(args, "grid", todo, GRID)
     names = [n for n, _ in axes]
     rows = grid_table(runs, todo)
     write_text(out / GRID[0], json.dumps({"format": "gaitsim-grid/1", "axes": dict(axes),
                                           "runs": rows}, indent=1, sort_keys=True) + "\n")
     write_text(out / GRID[1], grid_csv(rows, names))
     write_png(grid_figure(rows, names), out / GRID[2])
-    print(f"wrote {out}: {', '.join(GRID)}; {len(sweep.ran)} runs now, "
-          f"{len(runs) - len(sweep.ran)} taken from earlier")
+    print(f"wrote {out}: {', '.join(GRID)}; {ran} runs now, {len(runs) - ran} taken from earlier")
     return 0

@@ -101,9 +101,7 @@ def tune_command(args) -> int:
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
                             **scaled)
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        raise InputError(f"must be a number of processes from 1 to 1024, got {args.workers}",
-                         where="--workers")
+    options.workers(args.workers)
     check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
     found = tune(with_foot(load_subject(args.subject), args.foot), settings,
                  args.workers, scheduler=args.scheduler)

@@ -46,9 +46,7 @@ class _Bound:
     the states come back without a conversion from CasADi's matrices (6 ms of a 47 ms chunk
     of 500 samples), the values the same to the bit."""
 
-    def __init__(self, integrator: ca.Function):
-        self.integrator = integrator
-        f = integrator
+    def __init__(self, f: ca.Function):
         self.inputs = [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
         self.outputs = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]
         self.buffer, self.evaluate = f.buffer()
