@@ -1,5 +1,5 @@
 """A scripted walk: the built-in average male scaled to 1.60 m and 55 kg walks 10 s on the
-built-in gait pattern, its gains scaled to the body; the summary is printed and the results
+built-in gait pattern, its parameters scaled to the body; the summary is printed and the results
 folder written."""
 
 import gaitsim

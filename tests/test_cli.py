@@ -125,7 +125,10 @@ def test_walk_on_ones_own_trial_fits_walks_and_validates(tmp_path, trials, compi
     out = tmp_path / "own"
     assert main(["walk", "--trial", str(motion), "--grf", str(grf), "--duration", "4.5",
                  "--out", str(out), "--quiet"]) == 0
-    assert "vertical max difference" in capsys.readouterr().out
+    printed = capsys.readouterr()
+    assert "vertical max difference" in printed.out
+    assert "height 1.864 m, estimated from the trial" in printed.err
+    assert "mass 72 kg, the average male's" in printed.err
     pattern = json.loads((out / "pattern.json").read_text())
     assert pattern["provenance"]["motion"]["file"] == motion.name
     validation = json.loads((out / "grf_validation.json").read_text())

@@ -109,6 +109,15 @@ def test_belt_speed_estimate(trials):
         assert np.ptp(estimate.per_stance) < 0.03
 
 
+def test_height_estimate_from_the_legs(fitted):
+    """subject01 is 1.803 m tall (its README); its legs imply 1.864 m (+3.4 %).  subject11's
+    height is not published; its estimate must at least be an adult's."""
+    known = fitted["subject01 treadmill"].pattern.provenance["stature"]
+    assert known["height_m"] == pytest.approx(1.803, rel=0.05)
+    other = fitted["subject11 overground"].pattern.provenance["stature"]["height_m"]
+    assert 1.55 < other < 1.95
+
+
 @pytest.mark.parametrize("trial", sorted(TRIALS))
 def test_joint_ranges_are_in_the_normal_ranges_of_the_literature(fitted, trial):
     """Normal adult walking (Perry & Burnfield, Gait Analysis, 2nd ed. 2010, ch. 4-6; Winter,

@@ -38,3 +38,26 @@ def test_candidates_walk_every_pattern_given(trials, tmp_path, capsys):
     bad.write_text("{}")
     assert main(["tune", "--patterns", f"{path},{bad}", "--out", str(tmp_path / "t.json")]) == 2
     assert "bad.json" in capsys.readouterr().err and not (tmp_path / "t.json").exists()
+
+
+def test_candidates_walk_patterns_on_their_bodies_and_replayed(tmp_path, capsys):
+    """`--patterns FILE@HEIGHTxMASS` walks that pattern on the subject scaled to that body;
+    `--replays` adds every pattern, the subject's own and each other, at each rate; a rate no
+    one walks or a body out of bounds exits 2 before any search."""
+    from gaitsim.cli import main
+    from gaitsim.patterns import default_pattern
+
+    path = tmp_path / "other.json"
+    default_pattern().to_json(path)
+    item = f"{path}@1.6x55"
+    walks = tuning._walks(None, tuning.TuneSettings(subjects=(), patterns=(item,),
+                                                    replays=(0.85, 1.15)))
+    assert set(walks) == {None, item, (None, 0.85), (None, 1.15), (item, 0.85), (item, 1.15)}
+    assert walks[item].subject.height == 1.6 and walks[item].subject.mass == 55.0
+    assert walks[item, 1.15].subject == walks[item].subject
+    assert walks[None, 0.85].measured.period == pytest.approx(default_pattern().period / 0.85,
+                                                              rel=1e-15)
+    for argv, option in ((["--replays", "0.85,3"], "--replays"),
+                         (["--patterns", f"{path}@1.6x5000"], "mass")):
+        assert main(["tune", *argv, "--out", str(tmp_path / "t.json")]) == 2
+        assert option in capsys.readouterr().err and not (tmp_path / "t.json").exists()

@@ -82,19 +82,19 @@ def test_walks_with_contact_constants_20_percent_off(nominal, name, factor):
     assert abs(s["heading_drift_deg"]) < 10.0
 
 
-@pytest.mark.parametrize("height, mass, lateral", [
-    (1.55, 50.0, 0.5), (1.95, 95.0, 0.5), (1.60, 55.0, 0.5), (1.75, 90.0, 0.5),
-    (1.90, 110.0, 1.5), (1.45, 40.0, 1.5)])
-def test_scaled_subjects_walk_20_s(height, mass, lateral):
-    """The default gains, scaled to the body (walking/scaling.py), are not the default
-    subject's alone: smaller, larger, lighter and heavier people (scale_subject) walk the
-    default pattern 20 s too.  1.55 m, 1.95 m and 1.90 m were in the search that found the
-    gains, the others not; the heaviest and the smallest drift sideways by 0.96 and 0.92 m
-    (docs/walking.md), more than the default walk may."""
+@pytest.mark.parametrize("height, mass", [
+    (1.50, 45.0), (1.95, 110.0), (1.55, 50.0), (1.95, 95.0), (1.60, 55.0), (1.75, 90.0),
+    (1.90, 110.0), (1.45, 40.0)])
+def test_scaled_subjects_walk_20_s(height, mass):
+    """The default walk scaled to the body by dynamic similarity (walking/scaling.py) is not
+    the default subject's alone: smaller, larger, lighter and heavier people (scale_subject)
+    walk the default pattern 20 s too, as straight as the default walk must (issue 14: from
+    1.50 m 45 kg to 1.95 m 110 kg).  1.55 m, 1.95 m and 1.90 m were in the search that found
+    the gains, the others not."""
     result, s = _walk(gaitsim.Walk(height=height, mass=mass))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
-    assert abs(s["lateral_drift_m"]) < lateral
+    assert abs(s["lateral_drift_m"]) < 0.5
 
 
 def test_the_toes_foot_walks_20_s():

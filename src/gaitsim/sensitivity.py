@@ -90,11 +90,11 @@ def tasks(walk: dict, names: list[str], settings: SensitivitySettings) -> dict[s
 
 @cache
 def _nominal(walk_json: str) -> Walk:
-    """The nominal walk, its gains scaled to the body once and then held (made once per
+    """The nominal walk, its parameters scaled to the body once and then held (made once per
     process and reused by its runs)."""
     spec = json.loads(walk_json)
     scaled = Walk(subject_from_dict(spec["subject"]), spec["pattern"])
-    return Walk(scaled.subject, scaled.measured, scaled.params, scale_gains=False)
+    return Walk(scaled.subject, scaled.measured, scaled.params, scale_to_body=False)
 
 
 def nominal_value(walk: dict, name: str) -> float:
@@ -141,7 +141,7 @@ def changed_walk(walk: Walk, name: str, factor: float,
         return walk, replace(settings, **{rest: getattr(settings, rest) * factor})
     if kind in ("body", "points"):
         subject = _changed_subject(walk.subject, kind, rest, factor)
-        return Walk(subject, walk.measured, walk.params, scale_gains=False), settings
+        return Walk(subject, walk.measured, walk.params, scale_to_body=False), settings
     p = walk.params
     if kind == "contact":
         field = "lambda_" if rest == "lambda" else rest

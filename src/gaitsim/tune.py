@@ -2,7 +2,7 @@
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
 candidate walks with the nominal contact law, with a few contact variations, and as a few
-scaled subjects (its gains scaled to each body); candidates of a generation run in parallel,
+scaled subjects (its parameters scaled to each body); candidates of a generation run in parallel,
 one process per core.  The cost adds, in this order of weight: how early the walk fell, the
 external supporting effort (RMS per body weight), and the trunk's deviation from its pattern;
 with a grf_weight, also the nominal walk's ground reaction forces against subject01's plates
@@ -60,13 +60,16 @@ class TuneSettings:
     variations: tuple = tuple((name, factor) for name in ("k", "cmax", "h", "mu")
                               for factor in (0.8, 1.2))  # the paper's claim of insensitivity
     subjects: tuple = ((1.55, 50.0), (1.95, 95.0), (1.90, 110.0))  # (height m, mass kg):
-    # scale_subject of the subject, each walked with the nominal contact law and its gains
-    # scaled to it (walking/scaling.py), so that the gains are not one body's
+    # scale_subject of the subject, each walked with the parameters scaled to it
+    # (walking/scaling.py), so that the gains are not one body's
     grf_weight: float = param(0.0, "1", 0.0, 1000.0, "weight of the nominal walk's GRF error "
                               "against subject01's plates (vertical and fore-aft RMSE, in body "
                               "weights); 0: not counted")
     patterns: tuple = ()  # gait pattern JSON files the subject also walks (nominal contact), so
-    # that the gains are not one pattern's
+    # that the gains are not one pattern's; "FILE@HEIGHTxMASS" walks it on that scaled body
+    replays: tuple = ()  # rates (0.5-2) at which every pattern walked, the subject's own and
+    # each of patterns, is also replayed (GaitPattern.replayed), so that the gains are not one
+    # pace's
 
     def __post_init__(self):
         check(self, "tune.")
@@ -83,13 +86,30 @@ def _subject(source) -> Subject:
     return source if isinstance(source, Subject) else load_subject(source)
 
 
+def pattern_body(item: str) -> tuple[str, float | None, float | None]:
+    """A patterns item, "FILE" or "FILE@HEIGHTxMASS", as (file, height, mass)."""
+    path, _, body = item.partition("@")
+    if not body:
+        return path, None, None
+    height, mass = (float(v) for v in body.split("x"))
+    return path, height, mass
+
+
 def _walks(subject, settings: TuneSettings) -> dict:
-    """The subject's walk (key None), its scaled bodies' (key (height, mass)) and its walks of
-    the other patterns (key the pattern file); subject: as _subject takes it."""
+    """The subject's walk (key None), its scaled bodies' (key (height, mass)), its walks of
+    the other patterns (key the patterns item) and the replays of the subject's pattern and
+    of each other (key (None or the item, rate)); subject: as _subject takes it."""
     subject = _subject(subject)
-    return ({None: Walk(subject)} | {(h, m): Walk(subject, height=h, mass=m)
+    walks = {None: Walk(subject)} | {(h, m): Walk(subject, height=h, mass=m)
                                      for h, m in settings.subjects}
-            | {str(path): Walk(subject, pattern=path) for path in settings.patterns})
+    for item in settings.patterns:
+        path, height, mass = pattern_body(item)
+        walks[item] = Walk(subject, pattern=path, height=height, mass=mass)
+    for item in (None, *settings.patterns):
+        walk = walks[item]
+        for rate in settings.replays:
+            walks[item, rate] = Walk(walk.subject, walk.measured.replayed(rate))
+    return walks
 
 
 def tuning_key(subject: Subject, settings: TuneSettings) -> str:
@@ -135,14 +155,16 @@ def cost(z: np.ndarray, worker: dict) -> float:
     runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
         name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
     runs += [(tuple(body), params) for body in settings.subjects]
-    runs += [(str(path), params) for path in settings.patterns]
+    runs += [(item, params) for item in settings.patterns]
+    runs += [((item, rate), params) for item in (None, *settings.patterns)
+             for rate in settings.replays]
     return float(np.mean([_walk_cost(worker, body, p, grf=i == 0)
                           for i, (body, p) in enumerate(runs)]))
 
 
 def _walk_cost(worker: dict, body, params, grf: bool = False) -> float:
     """Fall, external effort and deviation of one walk of a body (None: the subject), its
-    gains scaled to that body (walking/scaling.py); with ``grf``, its GRF error too."""
+    parameters scaled to that body (walking/scaling.py); with ``grf``, its GRF error too."""
     s: TuneSettings = worker["settings"]
     walk = worker["starts"][body, params.contact.k].varied(params)
     result = walk.run(s.duration, IntegratorSettings(rtol=s.rtol, atol=s.rtol))

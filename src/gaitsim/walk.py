@@ -1,4 +1,4 @@
-"""A walk as one object: the subject and its scaling, the gains scaled to the body, the compiled
+"""A walk as one object: the subject and its scaling, the parameters scaled to the body, the compiled
 model, the pattern fitted to the body and the initial state, made in one place and run.
 
     walk = gaitsim.Walk(height=1.60, mass=55.0)   # the average male scaled to that body
@@ -43,9 +43,9 @@ class Walk:
     scale it (scale_subject).  pattern: a GaitPattern, a pattern JSON file, or None for the
     shipped default.  params: the model's parameters (default: the default walk of the
     subject's foot model, default_walk_parameters); support: the supporting components that
-    act from outside (None: as params says; () none).  The driving and supporting gains are
-    scaled from the reference body to this one unless scale_gains is False
-    (walking/scaling.py).  balance: the trunk-sway correction of the pattern
+    act from outside (None: as params says; () none).  params are the reference body's, and
+    are scaled to this one by dynamic similarity (gains, contact law, MTP spring;
+    walking/scaling.py) unless scale_to_body is False.  balance: the trunk-sway correction of the pattern
     (walking/balance.py).  fall: the stop condition (None: never).
     """
 
@@ -54,7 +54,7 @@ class Walk:
                  params: ModelParameters | None = None, *, height: float | None = None,
                  mass: float | None = None, foot: str | None = None,
                  support: Iterable[str] | None = None,
-                 balance: bool = True, scale_gains: bool = True, fall: Fall | None = Fall()):
+                 balance: bool = True, scale_to_body: bool = True, fall: Fall | None = Fall()):
         subject = subject if isinstance(subject, Subject) else load_subject(subject)
         subject = with_foot(subject, foot)
         self.subject = subject = scale_subject(subject, height, mass)
@@ -62,8 +62,8 @@ class Walk:
         params = default_walk_parameters(subject.foot_model) if params is None else params
         if support is not None:
             params = replace(params, support=params.support.from_outside(support))
-        self.scale_gains, self.balance, self.fall = scale_gains, balance, fall
-        self.params = for_body(params, subject) if scale_gains else params
+        self.scale_to_body, self.balance, self.fall = scale_to_body, balance, fall
+        self.params = for_body(params, subject) if scale_to_body else params
         self.model = Model(subject)
 
     def varied(self, params: ModelParameters) -> Walk:
@@ -71,8 +71,8 @@ class Walk:
         what this walk has made already: the compiled model, and the fitted pattern and start
         when the stiffness k is the same (they depend on it through the static penetration)."""
         other = copy.copy(self)
-        other.params = for_body(params, self.subject) if self.scale_gains else params
-        if params.contact.k != self.params.contact.k:
+        other.params = for_body(params, self.subject) if self.scale_to_body else params
+        if other.params.contact.k != self.params.contact.k:
             for name in ("pattern", "x0"):
                 other.__dict__.pop(name, None)
         return other

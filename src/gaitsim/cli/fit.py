@@ -80,6 +80,9 @@ def run(args: argparse.Namespace) -> int:
           f"({trial.clock.strides:g} strides) fitted, "
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "
           f"({belt['how']})")
+    stature = trial.pattern.provenance["stature"]
+    if stature is not None:
+        print(f"the subject's height, {stature['how']}: {stature['height_m']:.2f} m")
     print(report.format_table(rows))
     print(report.format_steps(per_step))
     if folder is not None:  # the pattern on the built-in body: where it puts the feet

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -31,7 +32,8 @@ def add_parsers(sub) -> None:
     walk.add_argument("--pattern", help="gait pattern JSON from `gaitsim fit` (default: shipped)")
     walk.add_argument("--trial", metavar="MOTION", help="walk on one's own trial: the pattern "
                       "fitted to this OpenSim motion (as `gaitsim fit` does), into the results "
-                      "folder as pattern.json")
+                      "folder as pattern.json; without --height, the body gets the height "
+                      "that the trial's legs imply")
     walk.add_argument("--grf", metavar="FORCES", help="with --trial: its per-foot force plates, "
                       "for the gait events and, after a complete walk, for `gaitsim validate` "
                       "into the same folder (against --mass, the measured body's)")
@@ -68,7 +70,7 @@ def walk_command(args) -> int:
     pattern = _pattern(args)
     if args.replay is not None:
         pattern = load_pattern(pattern).replayed(args.replay)
-    walk = Walk(options.subject(args), pattern, support=options.support(args.support),
+    walk = Walk(_subject(args, pattern), pattern, support=options.support(args.support),
                 balance=not args.no_balance)
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
@@ -93,6 +95,23 @@ def _pattern(args):
             print(f"gaitsim walk: warning: {warning}", file=sys.stderr)
         return trial.pattern
     return args.pattern
+
+
+def _subject(args, pattern):
+    """The body walked: as options.subject makes it, except that a trial walked without
+    --height or --subject gets the height its kinematics imply (patterns/stature.py)."""
+    if args.trial and args.height is None and args.subject is None:
+        stature = pattern.provenance["stature"]
+        if stature is None:
+            raise InputError("no complete stance to estimate the subject's height from: give "
+                             "--height", file=args.trial)
+        print(f"gaitsim walk: height {stature['height_m']:.3f} m, {stature['how']} "
+              f"(--height to give it)", file=sys.stderr)
+        args = argparse.Namespace(**{**vars(args), "height": stature["height_m"]})
+    if args.trial and args.mass is None and args.subject is None:
+        print(f"gaitsim walk: mass {load_subject().mass:g} kg, the average male's (--mass to "
+              f"give the subject's)", file=sys.stderr)
+    return options.subject(args)
 
 
 def simulate_command(args) -> int:

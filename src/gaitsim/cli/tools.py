@@ -12,7 +12,7 @@ import numpy as np
 from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VALIDATE_SKIP,
                                          against_plates)
 from gaitsim.body.biomod import biomod_text, written_by_gaitsim
-from gaitsim.body.subject import load_subject, with_foot
+from gaitsim.body.subject import load_subject, scale_subject, with_foot
 from gaitsim.body.table import table1
 from gaitsim.cli import options
 from gaitsim.common import interrupts
@@ -22,7 +22,7 @@ from gaitsim.common.outputs import check_file, json_format, mark
 from gaitsim.common.physics import GRAVITY
 from gaitsim.export import mujoco, opensim
 from gaitsim.patterns.forceplates import read_force_plates
-from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.patterns.pattern import REPLAY_RATES, GaitPattern
 from gaitsim.results.reading import walk_forces
 from gaitsim.tune import FORMAT, TUNE_PLATES_UNTIL, TuneSettings, tune, write
 from gaitsim.viz.validation import figure
@@ -59,7 +59,11 @@ def add_parsers(sub) -> None:
                         help="weight of the nominal walk's GRF error against subject01's plates "
                         f"(their stances before {TUNE_PLATES_UNTIL:g} s) in the cost (0: none)")
     tuning.add_argument("--patterns", help="gait pattern JSON files (from `gaitsim fit`), "
-                        "comma-separated, that each candidate also walks, on the subject's body")
+                        "comma-separated, that each candidate also walks, on the subject's body "
+                        "or, as FILE@HEIGHTxMASS, on the subject scaled to that body")
+    tuning.add_argument("--replays", help="rates, comma-separated (0.85,1.15: 15 %% slower "
+                        "and faster), at which each candidate also walks every pattern, the "
+                        "subject's and each of --patterns, replayed")
     tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tuning.set_defaults(func=tune_command)
 
@@ -97,7 +101,9 @@ def model_command(args) -> int:
 def tune_command(args) -> int:
     scaled = {} if args.scaled is None else {"subjects": scaled_bodies(args.scaled)}
     if args.patterns:
-        scaled["patterns"] = tuple(_pattern_file(p) for p in args.patterns.split(","))
+        scaled["patterns"] = tuple(_pattern_item(p) for p in args.patterns.split(","))
+    if args.replays:
+        scaled["replays"] = tuple(_replay_rate(r) for r in args.replays.split(","))
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
                             **scaled)
@@ -113,11 +119,30 @@ def tune_command(args) -> int:
     return 128 + stopped if stopped else 0
 
 
-def _pattern_file(path: str) -> str:
-    """A gait pattern file for --patterns, read once here so that a bad one exits 2 before the
-    search starts."""
-    GaitPattern.from_json(path.strip())
-    return path.strip()
+def _pattern_item(item: str) -> str:
+    """A --patterns item, FILE or FILE@HEIGHTxMASS: the file read and the body checked once
+    here, so that a bad one exits 2 before the search starts."""
+    item = item.strip()
+    path, _, body = item.partition("@")
+    GaitPattern.from_json(path)
+    if body:
+        (height, mass), = scaled_bodies(body)
+        scale_subject(load_subject(), height, mass)
+        return f"{path}@{height:g}x{mass:g}"
+    return path
+
+
+def _replay_rate(text: str) -> float:
+    """A --replays rate, within what GaitPattern.replayed takes."""
+    low, high = REPLAY_RATES
+    try:
+        rate = float(text)
+    except ValueError:
+        rate = math.nan
+    if not low <= rate <= high:
+        raise InputError(f"expected rates from {low:g} to {high:g} such as 0.85,1.15, got "
+                         f"{text!r}", where="--replays")
+    return rate
 
 
 def scaled_bodies(text: str) -> tuple:

@@ -43,17 +43,29 @@ def is_treadmill(kin: Kinematics) -> bool:
     return bool(abs(speed) < TREADMILL_SPEED)
 
 
+def foot_flat_phases(kin: Kinematics, events: Events) -> list[tuple[str, np.ndarray]]:
+    """(side, sample mask) of each complete stance's foot-flat part inside the motion."""
+    return [(side, m) for side in SIDES for m in _foot_flat(kin.time, events, side)]
+
+
+def leg_scale(kin: Kinematics, phases) -> float:
+    """The generic leg's scale (-) that puts the ankle ANKLE_HEIGHT above the ground in the
+    foot-flat phases (the median over their samples)."""
+    heights = [(kin.q[m, 2] - ANKLE_HEIGHT) / (kin.q[m, 2] - ankle_positions(kin.q[m], s)[:, 2])
+               for s, m in phases]
+    return float(np.median(np.concatenate(heights)))
+
+
 def estimate_belt_speed(kin: Kinematics, events: Events) -> BeltEstimate | None:
     """Belt speed from the ankle's forward motion in foot-flat phases; None if there are none.
 
     The generic leg is first scaled so that the ankle sits ANKLE_HEIGHT above the ground then.
     """
-    phases = [(side, m) for side in SIDES for m in _foot_flat(kin.time, events, side)]
+    phases = foot_flat_phases(kin, events)
     if not phases:
         return None
+    scale = leg_scale(kin, phases)
     ankle = {s: ankle_positions(kin.q, s) - kin.q[:, 0:3] for s in SIDES}
-    heights = np.concatenate([(kin.q[m, 2] - ANKLE_HEIGHT) / -ankle[s][m, 2] for s, m in phases])
-    scale = float(np.median(heights))
     speeds = tuple(-float(np.polyfit(kin.time[m], kin.q[m, 0] + scale * ankle[s][m, 0], 1)[0])
                    for s, m in phases)
     return BeltEstimate(float(np.mean(speeds)), speeds, scale)

@@ -22,6 +22,7 @@ from gaitsim.patterns.opensim import Kinematics, to_gaitsim
 from gaitsim.patterns.overground import estimate_belt_speed, is_treadmill, overground
 from gaitsim.patterns.pattern import MAX_HARMONICS, GaitPattern
 from gaitsim.patterns.sources import describe
+from gaitsim.patterns.stature import estimate_height
 
 @dataclass(frozen=True)
 class FittedTrial:
@@ -46,11 +47,13 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
     _check_harmonics(harmonics, kin, clock)
     treadmill = is_treadmill(kin)
     belt = _belt(kin, events, belt_speed, treadmill)
+    stature = estimate_height(kin, events)
     kin, frame = overground(kin, clock, belt["m_per_s"], treadmill)
     inside = (kin.time >= clock.window[0]) & (kin.time <= clock.window[1])
     s, q = clock.pattern_time(kin.time[inside]), kin.q[inside]
     coefficients = fit_coefficients(s, q, clock.period, harmonics, kin.neutral)
-    provenance = _provenance(motion, grf, kin, events, clock, belt, frame, ground)
+    provenance = _provenance(motion, grf, kin, events, clock, belt, frame, ground) | {
+        "stature": stature}
     pattern = GaitPattern(clock.period, coefficients, provenance,
                           residuals(s, q, clock.period, coefficients, kin.neutral))
     warnings = tuple(n for n in kin.notes if n.startswith(str(kin.path))) + (
