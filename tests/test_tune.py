@@ -61,3 +61,26 @@ def test_candidates_walk_patterns_on_their_bodies_and_replayed(tmp_path, capsys)
                          (["--patterns", f"{path}@1.6x5000"], "mass")):
         assert main(["tune", *argv, "--out", str(tmp_path / "t.json")]) == 2
         assert option in capsys.readouterr().err and not (tmp_path / "t.json").exists()
+
+
+@pytest.mark.acceptance
+def test_a_push_no_one_survives_costs_a_fall(compiled):
+    """`--pushes`: the nominal walk also walks pushed; a 400 N s push (5.5 m/s on 72 kg) fells
+    it, and its share of the cost is the fall's, against the same walk unpushed."""
+    costs = []
+    for impulse in (0.0, 400.0):
+        settings = tuning.TuneSettings(duration=0.3, variations=(), subjects=(),
+                                       pushes=(("left", 0.0),), push_impulse=impulse,
+                                       push_walk=5.0)
+        worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
+        costs.append(tuning.cost(np.zeros(len(TUNABLE)), worker))
+    assert costs[1] - costs[0] > 0.5 * tuning.FALL_WEIGHT * 0.1 / 2
+
+
+@pytest.mark.parametrize("value", ["up@0.5", "left@1.5", "left"])
+def test_tune_bad_pushes_exit_2(tmp_path, capsys, value):
+    from gaitsim.cli import main
+
+    out = tmp_path / "t.json"
+    assert main(["tune", "--pushes", value, "--out", str(out)]) == 2
+    assert "push" in capsys.readouterr().err and not out.exists()

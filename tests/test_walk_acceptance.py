@@ -116,7 +116,7 @@ def test_the_toes_foot_walks_20_s():
 
 
 @pytest.mark.parametrize("height, mass", [(1.45, 40.0), (1.90, 110.0)])
-def test_the_toes_foot_walks_the_scaled_bodies_the_paper_foot_drifts_on(height, mass):
+def test_the_toes_foot_walks_the_scaled_bodies(height, mass):
     result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="toes"))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5

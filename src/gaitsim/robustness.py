@@ -49,14 +49,21 @@ def _setup(subject, height, mass) -> None:
     _worker["walk"] = walk
 
 
+def stride_push(period: float, impulse: float, direction: str, phase: float,
+                duration: float) -> Push:
+    """A push of ``impulse`` [N s] over ``duration`` [s] in one of DIRECTIONS, starting at
+    ``phase`` of the stride START_STRIDE + 1 of a walk whose stride lasts ``period`` [s]."""
+    start = round((START_STRIDE + phase) * period, 3)
+    dx, dy = DIRECTIONS[direction]
+    force = impulse / duration
+    return Push(start, duration, fx=dx * force, fy=dy * force)
+
+
 def _walk_with(impulse: float, direction: str, phase: float, s: RobustnessSettings):
     walk: Walk = _worker["walk"]
-    start = round((START_STRIDE + phase) * walk.pattern.period, 3)
-    dx, dy = DIRECTIONS[direction]
-    force = impulse / s.push_duration
-    result = walk.run(s.duration, pushes=(Push(start, s.push_duration, fx=dx * force,
-                                                fy=dy * force),))
-    return result.status == "complete", start, result.message
+    push = stride_push(walk.pattern.period, impulse, direction, phase, s.push_duration)
+    result = walk.run(s.duration, pushes=(push,))
+    return result.status == "complete", push.start, result.message
 
 
 def cell(task) -> dict:

@@ -28,10 +28,12 @@ from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VAL
                                          against_plates)
 from gaitsim.body.subject import Subject, load_subject, subject_from_dict
 from gaitsim.common import interrupts
+from gaitsim.common.errors import InputError
 from gaitsim.common.atomic import write_text
 from gaitsim.common.parameters import check, param
 from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.robustness import DIRECTIONS, stride_push
 from gaitsim.simulate import IntegratorSettings
 from gaitsim.sweep import Sweep
 from gaitsim.walk import Walk
@@ -70,9 +72,19 @@ class TuneSettings:
     replays: tuple = ()  # rates (0.5-2) at which every pattern walked, the subject's own and
     # each of patterns, is also replayed (GaitPattern.replayed), so that the gains are not one
     # pace's
+    pushes: tuple = ()  # (direction, phase) of robustness.DIRECTIONS and a share of the stride:
+    # the nominal walk also walks push_walk seconds pushed there by push_impulse over 0.1 s
+    push_impulse: float = param(15.0, "N s", 0.0, 500.0, "each push of pushes")
+    push_walk: float = param(8.0, "s", 1.0, 600.0, "each pushed walk (the push lands in its "
+                             "fourth stride)")
 
     def __post_init__(self):
         check(self, "tune.")
+        for direction, phase in self.pushes:
+            if direction not in DIRECTIONS or not 0.0 <= phase < 1.0:
+                raise InputError(f"a push is a direction of {sorted(DIRECTIONS)} and a share "
+                                 f"of the stride in [0, 1), not {direction!r} at {phase!r}",
+                                 where="tune.pushes")
 
 
 def _gains(z: np.ndarray, reference: dict[str, float]) -> dict[str, float]:
@@ -158,17 +170,23 @@ def cost(z: np.ndarray, worker: dict) -> float:
     runs += [(item, params) for item in settings.patterns]
     runs += [((item, rate), params) for item in (None, *settings.patterns)
              for rate in settings.replays]
-    return float(np.mean([_walk_cost(worker, body, p, grf=i == 0)
-                          for i, (body, p) in enumerate(runs)]))
+    costs = [_walk_cost(worker, body, p, grf=i == 0) for i, (body, p) in enumerate(runs)]
+    costs += [_walk_cost(worker, None, params, push=tuple(push)) for push in settings.pushes]
+    return float(np.mean(costs))
 
 
-def _walk_cost(worker: dict, body, params, grf: bool = False) -> float:
+def _walk_cost(worker: dict, body, params, grf: bool = False, push=None) -> float:
     """Fall, external effort and deviation of one walk of a body (None: the subject), its
-    parameters scaled to that body (walking/scaling.py); with ``grf``, its GRF error too."""
+    parameters scaled to that body (walking/scaling.py); with ``grf``, its GRF error too;
+    with ``push`` (direction, phase), the push_walk seconds pushed there."""
     s: TuneSettings = worker["settings"]
     walk = worker["starts"][body, params.contact.k].varied(params)
-    result = walk.run(s.duration, IntegratorSettings(rtol=s.rtol, atol=s.rtol))
-    lost = (s.duration - (result.t[-1] - result.t[0])) / s.duration
+    duration, pushes = s.duration, ()
+    if push is not None:
+        duration = s.push_walk
+        pushes = (stride_push(walk.pattern.period, s.push_impulse, *push, 0.1),)
+    result = walk.run(duration, IntegratorSettings(rtol=s.rtol, atol=s.rtol), pushes=pushes)
+    lost = (duration - (result.t[-1] - result.t[0])) / duration
     effort = np.sqrt(np.mean(result.supporting_wrench[:, :3] ** 2)) / walk.weight
     error = result.targets[:, :6] - result.q[:, :6]
     deviation = np.sqrt(np.mean(error[:, :3] ** 2)) + np.sqrt(np.mean(error[:, 3] ** 2))

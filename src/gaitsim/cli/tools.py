@@ -24,6 +24,7 @@ from gaitsim.export import mujoco, opensim
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.pattern import REPLAY_RATES, GaitPattern
 from gaitsim.results.reading import walk_forces
+from gaitsim.robustness import RobustnessSettings
 from gaitsim.tune import FORMAT, TUNE_PLATES_UNTIL, TuneSettings, tune, write
 from gaitsim.viz.validation import figure
 
@@ -64,6 +65,12 @@ def add_parsers(sub) -> None:
     tuning.add_argument("--replays", help="rates, comma-separated (0.85,1.15: 15 %% slower "
                         "and faster), at which each candidate also walks every pattern, the "
                         "subject's and each of --patterns, replayed")
+    tuning.add_argument("--pushes", help="pushes each candidate's nominal walk also "
+                        "survives, DIRECTION@PHASE comma-separated (forward, backward, left, "
+                        "right; the share of the stride), or all (the four directions at 0, "
+                        "0.25, 0.5, 0.75): 8 s pushed by --push-impulse over 0.1 s")
+    tuning.add_argument("--push-impulse", type=float, default=TuneSettings().push_impulse,
+                        help="each push of --pushes [N s] (%(default)g)")
     tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tuning.set_defaults(func=tune_command)
 
@@ -104,9 +111,11 @@ def tune_command(args) -> int:
         scaled["patterns"] = tuple(_pattern_item(p) for p in args.patterns.split(","))
     if args.replays:
         scaled["replays"] = tuple(_replay_rate(r) for r in args.replays.split(","))
+    if args.pushes:
+        scaled["pushes"] = push_cells(args.pushes)
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
-                            **scaled)
+                            push_impulse=args.push_impulse, **scaled)
     options.workers(args.workers)
     check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
     found = tune(with_foot(load_subject(args.subject), args.foot), settings,
@@ -130,6 +139,23 @@ def _pattern_item(item: str) -> str:
         scale_subject(load_subject(), height, mass)
         return f"{path}@{height:g}x{mass:g}"
     return path
+
+
+def push_cells(text: str) -> tuple:
+    """--pushes "left@0.5,right@0" -> (("left", 0.5), ("right", 0.0)); "all": every direction
+    at the four phases of `gaitsim robustness`."""
+    if text.strip() == "all":
+        s = RobustnessSettings()
+        return tuple((d, p) for d in s.directions for p in s.phases)
+    cells = []
+    for item in text.split(","):
+        direction, _, phase = item.strip().partition("@")
+        try:
+            cells.append((direction, float(phase)))
+        except ValueError:
+            raise InputError(f"expected DIRECTION@PHASE items or all, got {item!r}",
+                             where="--pushes") from None
+    return tuple(cells)
 
 
 def _replay_rate(text: str) -> float:
