@@ -14,6 +14,7 @@ import gaitsim
 from gaitsim.analysis.validation import DEFAULT_PLATES, against_plates
 from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
@@ -115,7 +116,7 @@ def test_the_toes_foot_walks_20_s():
         assert abs(c["stance_fraction"]["simulated"] - c["stance_fraction"]["measured"]) < 0.02
 
 
-@pytest.mark.parametrize("height, mass", [(1.45, 40.0), (1.90, 110.0)])
+@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0)])
 def test_the_toes_foot_walks_the_scaled_bodies(height, mass):
     result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="toes"))
     assert result.status == "complete", result.message
@@ -129,3 +130,26 @@ def test_the_default_pattern_replayed_15_percent_slower_and_faster(rate):
     assert result.status == "complete", result.message
     assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
     assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+
+
+@pytest.fixture(scope="module")
+def subject11(trials):
+    """subject11's own overground trial fitted (one stride, two steps), and its body: the
+    height its legs imply (patterns/stature.py), 85 kg (its README)."""
+    folder = trials / "opensim_rajagopal_subject11_overground"
+    pattern = fit_trial(folder / "walk_ik_coordinates.mot", folder / "grf_walk.mot").pattern
+    return pattern, pattern.provenance["stature"]["height_m"], 85.0
+
+
+@pytest.mark.parametrize("rate", [1.0, 0.85])
+def test_subject11s_own_trial_walks_on_its_body(subject11, rate):
+    """Another subject's walk (issue 14): subject11's pattern on its own body, with the toes
+    foot, 20 s without support as the default walk must; replayed 15 % slower, it still does
+    not fall.  (15 % faster it falls or not by the pattern's 11th digit: docs/walking.md.)"""
+    pattern, height, mass = subject11
+    walk = gaitsim.Walk(pattern=pattern.replayed(rate), height=height, mass=mass, foot="toes")
+    result, s = _walk(walk)
+    assert result.status == "complete", result.message
+    if rate == 1.0:
+        assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
+        assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5

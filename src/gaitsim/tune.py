@@ -1,14 +1,16 @@
 """`gaitsim tune`: stabiliser and virtual-support gains found by CMA-ES (the `cma` package).
 
 The paper chose delta 'in the next few simulations'; here an evolution strategy does it.  Each
-candidate walks with the nominal contact law, with a few contact variations, and as a few
-scaled subjects (its parameters scaled to each body); candidates of a generation run in parallel,
-one process per core.  The cost adds, in this order of weight: how early the walk fell, the
-external supporting effort (RMS per body weight), and the trunk's deviation from its pattern;
-with a grf_weight, also the nominal walk's ground reaction forces against subject01's plates
-(vertical and fore-aft RMSE in body weights), on the stances of the plates that start before
-TUNE_PLATES_UNTIL only, so that `gaitsim validate --plates-from` can judge the walk on the
-others.  Gains are searched on a log scale within the bounds of walking.TUNABLE.
+candidate walks with the nominal contact law, with a few contact variations, as a few scaled
+subjects (its parameters scaled to each body), and where asked on other gait patterns (each on
+its own body), with every pattern replayed faster and slower, and pushed; candidates of a
+generation run in parallel, one process per core.  The cost adds, in this order of weight:
+how early the walk fell, the external supporting effort (RMS per body weight), and the trunk's
+deviation from its pattern; with a grf_weight, also the nominal walk's ground reaction forces
+against subject01's plates (vertical and fore-aft RMSE in body weights), on the stances of the
+plates that start before TUNE_PLATES_UNTIL only, so that `gaitsim validate --plates-from` can
+judge the walk on the others.  Gains are searched on a log scale within the bounds of
+walking.TUNABLE.
 """
 
 from __future__ import annotations
@@ -28,8 +30,8 @@ from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VAL
                                          against_plates)
 from gaitsim.body.subject import Subject, load_subject, subject_from_dict
 from gaitsim.common import interrupts
-from gaitsim.common.errors import InputError
 from gaitsim.common.atomic import write_text
+from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
 from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates

@@ -1,5 +1,5 @@
-"""A walk as one object: the subject and its scaling, the parameters scaled to the body, the compiled
-model, the pattern fitted to the body and the initial state, made in one place and run.
+"""A walk as one object: the subject and its scaling, the parameters scaled to the body, the
+compiled model, the pattern fitted to the body and the initial state, made in one place and run.
 
     walk = gaitsim.Walk(height=1.60, mass=55.0)   # the average male scaled to that body
     result = walk.run(10.0)                        # in memory
@@ -45,8 +45,8 @@ class Walk:
     subject's foot model, default_walk_parameters); support: the supporting components that
     act from outside (None: as params says; () none).  params are the reference body's, and
     are scaled to this one by dynamic similarity (gains, contact law, MTP spring;
-    walking/scaling.py) unless scale_to_body is False.  balance: the trunk-sway correction of the pattern
-    (walking/balance.py).  fall: the stop condition (None: never).
+    walking/scaling.py) unless scale_to_body is False.  balance: the trunk-sway correction of
+    the pattern (walking/balance.py).  fall: the stop condition (None: never).
     """
 
     def __init__(self, subject: Subject | str | Path | None = None,
