@@ -148,3 +148,15 @@ def test_walk_trial_options_that_exclude_each_other_exit_2(tmp_path, capsys, arg
 def test_walk_refuses_a_replay_rate_no_one_walks(tmp_path, capsys):
     assert main(["walk", "--replay", "3", "--out", str(tmp_path / "w"), "--quiet"]) == 2
     assert "--replay" in capsys.readouterr().err and not (tmp_path / "w").exists()
+
+
+@pytest.mark.parametrize("command", ["walk", "simulate", "fit", "tune", "validate", "model",
+                                     "sensitivity", "sweep", "inverse", "animate", "view",
+                                     "robustness"])
+def test_every_command_explains_itself(command, capsys):
+    """`gaitsim COMMAND --help` prints its options and exits 0 (a stray % in a help text made
+    argparse raise instead)."""
+    with pytest.raises(SystemExit) as stop:
+        main([command, "--help"])
+    assert stop.value.code == 0
+    assert f"usage: gaitsim {command}" in capsys.readouterr().out

@@ -33,7 +33,7 @@ def add_parser(sub) -> None:
     r.add_argument("--directions", default=",".join(d.directions),
                    help=f"comma-separated, of {', '.join(DIRECTIONS)}")
     r.add_argument("--phases", default=",".join(f"{100 * p:g}" for p in d.phases),
-                   help="comma-separated, in % of the stride")
+                   help="comma-separated, in %% of the stride")
     r.add_argument("--workers", type=int, help="processes (default: one per core)")
     r.add_argument("--out", default="results/robustness", help="output folder")
     r.set_defaults(func=command)
