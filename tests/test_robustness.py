@@ -8,7 +8,8 @@ import pytest
 import gaitsim
 from gaitsim.cli import main
 from gaitsim.control.push import Push
-from gaitsim.robustness import START_STRIDE, RobustnessSettings, robustness
+from gaitsim.control.push import START_STRIDE
+from gaitsim.robustness import RobustnessSettings, robustness
 
 
 @pytest.mark.acceptance

@@ -16,12 +16,9 @@ from dataclasses import dataclass
 from multiprocessing import get_context
 
 from gaitsim.common.parameters import check, param
-from gaitsim.control.push import Push
+from gaitsim.control.push import DIRECTIONS, stride_push
 from gaitsim.walk import Walk
 
-DIRECTIONS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
-              "right": (0.0, -1.0)}
-START_STRIDE = 3  # pushes land in the fourth stride
 
 _worker: dict = {}
 
@@ -47,16 +44,6 @@ def _setup(subject, height, mass) -> None:
     walk = Walk(subject, height=height, mass=mass)
     walk.compiled, walk.x0  # noqa: B018 (load the library and fit the pattern once)
     _worker["walk"] = walk
-
-
-def stride_push(period: float, impulse: float, direction: str, phase: float,
-                duration: float) -> Push:
-    """A push of ``impulse`` [N s] over ``duration`` [s] in one of DIRECTIONS, starting at
-    ``phase`` of the stride START_STRIDE + 1 of a walk whose stride lasts ``period`` [s]."""
-    start = round((START_STRIDE + phase) * period, 3)
-    dx, dy = DIRECTIONS[direction]
-    force = impulse / duration
-    return Push(start, duration, fx=dx * force, fy=dy * force)
 
 
 def _walk_with(impulse: float, direction: str, phase: float, s: RobustnessSettings):

@@ -34,8 +34,8 @@ from gaitsim.common.atomic import write_text
 from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
 from gaitsim.common.physics import GRAVITY
+from gaitsim.control.push import DIRECTIONS, stride_push
 from gaitsim.patterns.forceplates import read_force_plates
-from gaitsim.robustness import DIRECTIONS, stride_push
 from gaitsim.simulate import IntegratorSettings
 from gaitsim.sweep import Sweep
 from gaitsim.walk import Walk

@@ -10,7 +10,8 @@ from gaitsim.cli import options
 from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_folder, claim_folder
-from gaitsim.robustness import DIRECTIONS, RobustnessSettings, robustness
+from gaitsim.control.push import DIRECTIONS
+from gaitsim.robustness import RobustnessSettings, robustness
 from gaitsim.viz.robustness import figure
 
 FILES = ("robustness.json", "robustness.png")

@@ -34,6 +34,21 @@ class Push:
         return np.array([self.fx, self.fy, self.fz])
 
 
+DIRECTIONS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
+              "right": (0.0, -1.0)}  # unit vectors (x, y) of the pushes of a robustness test
+START_STRIDE = 3  # such pushes land in the fourth stride, after the start's transient
+
+
+def stride_push(period: float, impulse: float, direction: str, phase: float,
+                duration: float) -> Push:
+    """A push of ``impulse`` [N s] over ``duration`` [s] in one of DIRECTIONS, starting at
+    ``phase`` of the stride START_STRIDE + 1 of a walk whose stride lasts ``period`` [s]."""
+    start = round((START_STRIDE + phase) * period, 3)
+    dx, dy = DIRECTIONS[direction]
+    force = impulse / duration
+    return Push(start, duration, fx=dx * force, fy=dy * force)
+
+
 def force_at(pushes, t: float, tolerance: float = 1e-9) -> np.ndarray:
     """The pushes' total force [N] from time t on, until the next start or end."""
     total = np.zeros(3)
