@@ -88,4 +88,6 @@ def robustness(subject=None, height=None, mass=None, settings=RobustnessSettings
             print(f"{len(cells)}/{len(tasks)} {done['direction']} at {100 * done['phase']:.0f} "
                   f"% of the stride: survives {done['survived_n_s']:.1f} N s "
                   f"({time.perf_counter() - start:.0f} s)", file=log)
+        pool.close()  # let the workers end on their own: terminating them leaks a semaphore
+        pool.join()
     return {"format": "gaitsim-robustness/1", "settings": vars(settings), "cells": cells}
