@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from gaitsim.body.subject import load_subject, scale_subject
+from gaitsim.dynamics import Model
 from gaitsim.walking import default_walk_parameters, static_penetration
 from gaitsim.walking.scaling import exponents, for_body
-from gaitsim.dynamics import Model
 
 
 def _gains(params):

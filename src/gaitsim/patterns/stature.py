@@ -14,10 +14,10 @@ from gaitsim.body.subject import Subject, load_subject
 from gaitsim.patterns.events import Events
 from gaitsim.patterns.legs import SHANK_LENGTH, THIGH_LENGTH
 from gaitsim.patterns.opensim import Kinematics
-from gaitsim.patterns.overground import foot_flat_phases, leg_scale
+from gaitsim.patterns.overground import ANKLE_HEIGHT, foot_flat_phases, leg_scale
 
-HOW = ("estimated from the trial: the hip-centre height in foot-flat, the ankle 0.07 m above "
-       "the ground, the leg in the reference body's proportions")
+HOW = (f"estimated from the trial: the hip-centre height in foot-flat, the ankle "
+       f"{ANKLE_HEIGHT:g} m above the ground, the leg in the reference body's proportions")
 
 
 def estimate_height(kin: Kinematics, events: Events,
