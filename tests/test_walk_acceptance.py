@@ -150,6 +150,7 @@ def test_subject11s_own_trial_walks_on_its_body(subject11, rate):
     walk = gaitsim.Walk(pattern=pattern.replayed(rate), height=height, mass=mass, foot="toes")
     result, s = _walk(walk)
     assert result.status == "complete", result.message
+    assert s["stride_time_cv_after_two"] < 0.03  # no toe tap counted as a stride
     if rate == 1.0:
         assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
         assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5

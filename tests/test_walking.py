@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from gaitsim.analysis.gait import summary
+from gaitsim.analysis.gait import MIN_SWING, landings, summary
 from gaitsim.analysis.validation import stances
 from gaitsim.common.physics import GRAVITY
 from gaitsim.body.skeleton import N_Q, REVOLUTE_NAMES, index, leg_revolutes
@@ -178,10 +178,11 @@ def _stepping(strike_times, end, rate=1000.0):
 
 
 def test_the_summary_after_a_fall_counts_only_the_strides_before_it():
-    """Three strides of 1.2 s, then the feet flicker as the body goes down: strides of 14 ms,
-    which a fallen walk's summary does not count, nor take its speed from."""
-    strikes = [0.1, 1.3, 2.5, 3.7, 3.714, 3.728, 3.742]
-    result = _stepping(strikes, 3.8)
+    """Three strides of 1.2 s, then the feet stumble as the body goes down: strides of 0.2 s
+    (each a real landing, after more than MIN_SWING off), which a fallen walk's summary does
+    not count, nor take its speed from."""
+    strikes = [0.1, 1.3, 2.5, 3.7, 3.9, 4.1, 4.3]
+    result = _stepping(strikes, 4.4)
     pattern = gaitsim.default_pattern()
     s = summary(result, pattern)
     assert s["strides"] == 3 and s["stride_times_s"] == pytest.approx([1.2, 1.2, 1.2])
@@ -189,3 +190,16 @@ def test_the_summary_after_a_fall_counts_only_the_strides_before_it():
     assert len(s["supporting_effort"]["x"]["per_stride_rms"]) == 3
     complete = summary(replace(result, status="complete"), pattern)
     assert complete["strides"] == 6  # a complete walk counts what its feet did
+
+
+def test_a_toe_tap_after_toe_off_is_no_heel_strike():
+    """A foot lifted at 0.6 s that touches down 40 ms later for 5 ms (the toes after toe-off)
+    and lands for good at 1.0 s has one heel strike, at 1.0 s; chunk boundaries do not
+    matter, and the first sample's state is no landing."""
+    t = np.round(np.arange(0.0, 1.5, 0.001), 3)
+    w = np.where((t < 0.6) | ((t >= 0.64) & (t < 0.645)) | (t >= 1.0), 1.0, 0.0)
+    whole, _ = landings(t, w, np.concatenate([w[:1], w[:-1]]), None)
+    assert t[whole].tolist() == [1.0] and 0.04 < MIN_SWING
+    first, lifted = landings(t[:700], w[:700], np.concatenate([w[:1], w[:699]]), None)
+    second, _ = landings(t[700:], w[700:], w[699:-1], lifted)
+    assert first.size == 0 and t[700 + second].tolist() == [1.0]

@@ -14,16 +14,35 @@ from gaitsim.control.support import COMPONENTS
 from gaitsim.simulate.result import Result
 
 ON = 0.5  # support weight at which a foot counts as landed
+MIN_SWING = 0.1  # s: a foot below ON for less than this only tapped the ground (the toes after
+# toe-off, say): its landing is no heel strike (a walking swing lasts 0.3 s or more)
 STRIDE_RANGE = (0.5, 1.5)  # a stride lasts this many pattern periods; the feet's flicker in a
 # fall makes "strides" of a few ms, which a walk that fell or failed does not count
 X, Y, YAW = index("lower_trunk_tx"), index("lower_trunk_ty"), index("lower_trunk_yaw")
 
 
 def heel_strikes(result: Result, foot: int) -> np.ndarray:
-    """Times [s] at which a foot's support weight rises through 0.5 (0 right, 1 left)."""
+    """Times [s] at which a foot's support weight rises through ON after a swing of at least
+    MIN_SWING (0 right, 1 left)."""
     w = result.support_weights[:, foot]
-    up = np.flatnonzero((w[:-1] < ON) & (w[1:] >= ON)) + 1
+    up, _ = landings(result.t, w, np.concatenate([w[:1], w[:-1]]), None)
     return result.t[up]
+
+
+def landings(t: np.ndarray, w: np.ndarray, before: np.ndarray,
+             lifted: float | None) -> tuple[np.ndarray, float | None]:
+    """Indices of the samples at which the support weight w rises through ON after at least
+    MIN_SWING below it (before: w one sample earlier; lifted: when it last fell below ON, None
+    if not yet), and when it last fell below ON by the chunk's end."""
+    down = np.flatnonzero((before >= ON) & (w < ON))
+    up = np.flatnonzero((before < ON) & (w >= ON))
+    kept = []
+    for i in np.sort(np.concatenate([down, up])):
+        if w[i] < ON:
+            lifted = float(t[i])
+        elif lifted is None or t[i] - lifted >= MIN_SWING:
+            kept.append(i)
+    return np.asarray(kept, dtype=int), lifted
 
 
 class _Sums:
@@ -58,6 +77,7 @@ class Strides:
         self.ends: list[tuple[float, np.ndarray]] = []   # first and last sample
         self.effort_sq, self.effort_peak, self.n = np.zeros(6), np.zeros(6), 0
         self.weight: float | None = None  # the right foot's support weight at the last sample
+        self.lifted: float | None = None  # when the right foot last went below ON
 
     def add(self, chunk: Result) -> None:
         t, q, s = chunk.t, chunk.q[:, :6], chunk.supporting_wrench
@@ -67,10 +87,8 @@ class Strides:
         power, torque = joint_power(chunk), joint_torques(chunk)
         dt = np.diff(t, prepend=t[0] if self.last_t is None else self.last_t)
         self.last_t = float(t[-1])
-        before = np.concatenate([[ON if self.weight is None else self.weight], w[:-1]])
-        up = np.flatnonzero((before < ON) & (w >= ON))
-        if self.weight is None:
-            up = up[up > 0]
+        before = np.concatenate([w[:1] if self.weight is None else [self.weight], w[:-1]])
+        up, self.lifted = landings(t, w, before, self.lifted)
         edges = [0, *up.tolist(), len(t)]
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             if k > 0:
