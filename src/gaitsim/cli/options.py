@@ -59,11 +59,11 @@ def results_folder(path: str) -> Path:
     return folder
 
 
-def subject(args) -> Subject:
-    """The subject TOML (default: the average male) with --foot, scaled to --height and --mass
-    if given."""
-    return scale_subject(with_foot(load_subject(args.subject), args.foot), args.height,
-                         args.mass)
+def subject(args, height: float | None = None) -> Subject:
+    """The subject TOML (default: the average male) with --foot, scaled to --height (or
+    height, where the command found one) and --mass if given."""
+    return scale_subject(with_foot(load_subject(args.subject), args.foot),
+                         args.height if height is None else height, args.mass)
 
 
 def settings(args) -> IntegratorSettings:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -107,11 +106,13 @@ def _subject(args, pattern):
                              "--height", file=args.trial)
         print(f"gaitsim walk: height {stature['height_m']:.3f} m, {stature['how']} "
               f"(--height to give it)", file=sys.stderr)
-        args = argparse.Namespace(**{**vars(args), "height": stature["height_m"]})
+        height = stature["height_m"]
+    else:
+        height = None
     if args.trial and args.mass is None and args.subject is None:
         print(f"gaitsim walk: mass {load_subject().mass:g} kg, the average male's (--mass to "
               f"give the subject's)", file=sys.stderr)
-    return options.subject(args)
+    return options.subject(args, height)
 
 
 def simulate_command(args) -> int:

@@ -48,11 +48,15 @@ def foot_flat_phases(kin: Kinematics, events: Events) -> list[tuple[str, np.ndar
     return [(side, m) for side in SIDES for m in _foot_flat(kin.time, events, side)]
 
 
-def leg_scale(kin: Kinematics, phases) -> float:
+def ankle_offsets(kin: Kinematics) -> dict[str, np.ndarray]:
+    """Each generic ankle centre relative to the hip-centre midpoint (m; samples x 3)."""
+    return {s: ankle_positions(kin.q, s) - kin.q[:, 0:3] for s in SIDES}
+
+
+def leg_scale(kin: Kinematics, phases, ankle: dict[str, np.ndarray]) -> float:
     """The generic leg's scale (-) that puts the ankle ANKLE_HEIGHT above the ground in the
-    foot-flat phases (the median over their samples)."""
-    heights = [(kin.q[m, 2] - ANKLE_HEIGHT) / (kin.q[m, 2] - ankle_positions(kin.q[m], s)[:, 2])
-               for s, m in phases]
+    foot-flat phases (the median over their samples; ankle: ankle_offsets)."""
+    heights = [(kin.q[m, 2] - ANKLE_HEIGHT) / -ankle[s][m, 2] for s, m in phases]
     return float(np.median(np.concatenate(heights)))
 
 
@@ -64,8 +68,8 @@ def estimate_belt_speed(kin: Kinematics, events: Events) -> BeltEstimate | None:
     phases = foot_flat_phases(kin, events)
     if not phases:
         return None
-    scale = leg_scale(kin, phases)
-    ankle = {s: ankle_positions(kin.q, s) - kin.q[:, 0:3] for s in SIDES}
+    ankle = ankle_offsets(kin)
+    scale = leg_scale(kin, phases, ankle)
     speeds = tuple(-float(np.polyfit(kin.time[m], kin.q[m, 0] + scale * ankle[s][m, 0], 1)[0])
                    for s, m in phases)
     return BeltEstimate(float(np.mean(speeds)), speeds, scale)

@@ -14,7 +14,7 @@ from gaitsim.body.subject import Subject, load_subject
 from gaitsim.patterns.events import Events
 from gaitsim.patterns.legs import SHANK_LENGTH, THIGH_LENGTH
 from gaitsim.patterns.opensim import Kinematics
-from gaitsim.patterns.overground import ANKLE_HEIGHT, foot_flat_phases, leg_scale
+from gaitsim.patterns.overground import ANKLE_HEIGHT, ankle_offsets, foot_flat_phases, leg_scale
 
 HOW = (f"estimated from the trial: the hip-centre height in foot-flat, the ankle "
        f"{ANKLE_HEIGHT:g} m above the ground, the leg in the reference body's proportions")
@@ -29,6 +29,6 @@ def estimate_height(kin: Kinematics, events: Events,
         return None
     reference = load_subject() if reference is None else reference
     legs = reference.segments["thigh"].length + reference.segments["shank"].length
-    scale = leg_scale(kin, phases)
+    scale = leg_scale(kin, phases, ankle_offsets(kin))
     height = scale * (THIGH_LENGTH + SHANK_LENGTH) * reference.height / legs
     return {"height_m": float(height), "leg_scale": scale, "how": HOW}

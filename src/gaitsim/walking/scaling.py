@@ -29,8 +29,7 @@ from gaitsim.body.subject import Subject, load_subject
 from gaitsim.dynamics import ModelParameters
 
 # each base unit's exponents of (mass, length) with g fixed: N = kg m/s^2 goes as m
-_BASE = {"N": (1.0, 0.0), "kg": (1.0, 0.0), "m": (0.0, 1.0), "s": (0.0, 0.5), "rad": (0.0, 0.0),
-         "1": (0.0, 0.0)}
+_BASE = {"N": (1.0, 0.0), "m": (0.0, 1.0), "s": (0.0, 0.5), "rad": (0.0, 0.0), "1": (0.0, 0.0)}
 
 
 def exponents(unit: str) -> tuple[float, float]:
