@@ -3,7 +3,8 @@
 Prints the compile time (into an empty cache), the cached start of the `gaitsim` command,
 RHS and Jacobian evaluation times, steps, wall time and real-time factor, and the same body run
 by MuJoCo's own integrator and soft contact (1 ms, implicitfast) as a ratio measured in the
-same process.  Targets (issue 2): >= 150x real time, compile <= 20 s, cached start <= 3 s.
+same process.  Targets (issue 2): >= 150x real time, compile <= 20 s, cached start <= 3 s;
+issue 15: compile <= 15 s, cached start <= 1.5 s.
 
     python benchmarks/drop.py [--repeat 5]
 """

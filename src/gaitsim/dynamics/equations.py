@@ -12,7 +12,6 @@ import tempfile
 from functools import cached_property
 from pathlib import Path
 
-import biorbd_casadi as biorbd
 import casadi as ca
 
 from gaitsim.body.biomod import biomod_text, marker_names
@@ -39,16 +38,25 @@ class Model:
     def __init__(self, subject: Subject):
         self.subject = subject
         self.biomod = biomod_text(subject)
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "model.bioMod"
-            path.write_text(self.biomod)
-            self.biorbd = biorbd.Model(str(path))
         self.coordinates = coordinates(subject.foot_model)
         self.n_q = len(self.coordinates)
         self.outputs = outputs(self.n_q)
-        assert self.biorbd.nbQ() == self.n_q
-        assert self.biorbd.nbMarkers() == N_POINTS + N_LANDMARKS
         self.marker_names = marker_names()
+
+    @cached_property
+    def biorbd(self):
+        """The biorbd-casadi model of the biomod text, made when first needed: a run whose
+        compiled library is cached never needs it, and importing biorbd-casadi takes most of
+        a cached start (about 1 s)."""
+        import biorbd_casadi as biorbd
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "model.bioMod"
+            path.write_text(self.biomod)
+            model = biorbd.Model(str(path))
+        assert model.nbQ() == self.n_q
+        assert model.nbMarkers() == N_POINTS + N_LANDMARKS
+        return model
 
     def full_pose(self, q):
         """A pattern's pose (21, CasADi) as this model's q: the toes at rest (MTP angle 0)."""

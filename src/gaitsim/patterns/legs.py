@@ -8,7 +8,6 @@ knee 0.396 m, knee to ankle 0.43 m), with the revolute axes of gaitsim's skeleto
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from gaitsim.body.skeleton import COORDINATES, leg_revolutes
 
@@ -19,6 +18,8 @@ SHANK_LENGTH = 0.43  # m, knee centre to ankle centre
 
 def ankle_positions(q: np.ndarray, side: str) -> np.ndarray:
     """World positions (m; samples x 3) of one ankle centre for q (samples x 21; rad, m)."""
+    from scipy.spatial.transform import Rotation  # 0.4 s to import: only when fitting
+
     col = {name: q[:, i] for i, name in enumerate(COORDINATES)}
     trunk = Rotation.from_euler("ZYX", np.column_stack(
         [col["lower_trunk_yaw"], col["lower_trunk_pitch"], col["lower_trunk_roll"]]))
@@ -30,8 +31,10 @@ def ankle_positions(q: np.ndarray, side: str) -> np.ndarray:
     return hip + thigh.apply([0.0, 0.0, -THIGH_LENGTH]) + shank.apply([0.0, 0.0, -SHANK_LENGTH])
 
 
-def _chain(revolutes, col: dict[str, np.ndarray]) -> Rotation:
+def _chain(revolutes, col: dict[str, np.ndarray]) -> "Rotation":
     """The rotation of a chain of revolutes, each about its own axis by its angle."""
+    from scipy.spatial.transform import Rotation
+
     out = Rotation.identity(len(next(iter(col.values()))))
     for joint in revolutes:
         out = out * Rotation.from_rotvec(np.outer(col[joint.name], joint.axis))

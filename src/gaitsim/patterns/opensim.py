@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from gaitsim.body.skeleton import COORDINATES, SIDES
 from gaitsim.common.errors import InputError
@@ -115,6 +114,8 @@ def _angle_scale(table: Table, angles: list[np.ndarray]) -> tuple[float, str]:
 def _lower_trunk(table: Table, cset: CoordinateSet, scale: float,
                  ground_height: float) -> np.ndarray:
     """tx, ty, tz (m; hip-centre midpoint, height above ground) and yaw, pitch, roll (rad)."""
+    from scipy.spatial.transform import Rotation  # 0.4 s to import: only when fitting
+
     tilt, tilt_list, rotation = (scale * table.column(n) for n in PELVIS)
     pelvis = Rotation.from_euler("ZXY", np.column_stack([tilt, tilt_list, rotation]))
     origin = np.column_stack([table.column(f"pelvis_{a}") for a in ("tx", "ty", "tz")])
