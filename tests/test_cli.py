@@ -1,6 +1,8 @@
 """The command line: Table 1, and a results folder that is complete and reproducible."""
 
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -37,6 +39,16 @@ def test_stand_results_folder_reproducible(tmp_path, compiled):
     assert summary["parameters"]["model"]["contact"]["k"] == 1.5e4
     header = (folders[0] / "grf.csv").read_text().splitlines()[0]
     assert header.startswith("time,r_Fx,r_Fy,r_Fz,r_COPx,r_COPy,r_Tz,l_Fx")
+
+
+def test_a_cached_run_does_not_import_biorbd(tmp_path, compiled):
+    """biorbd-casadi (with matplotlib.pyplot and scipy, about 1 s) is needed only to make the
+    symbolic model; a stand whose library is cached runs without it."""
+    code = ("import sys; from gaitsim.cli import main; "
+            f"assert main(['simulate', '--duration', '0.01', '--quiet', '--out', {str(tmp_path / 'r')!r}]) == 0; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('biorbd_casadi', 'scipy')))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.splitlines()[-1] == "[]", done.stdout
 
 
 def test_walk_writes_summary_and_plots(tmp_path, compiled, trials):
