@@ -157,3 +157,38 @@ def test_a_script_without_the_main_guard_is_told_so(tmp_path):
                           cwd=tmp_path, timeout=300)
     assert done.returncode != 0
     assert 'if __name__ == "__main__":' in done.stderr.splitlines()[-1]
+
+
+SLOW = '''import pathlib, sys, time
+
+
+def slow(task):
+    pathlib.Path(task["started"]).write_text("")
+    time.sleep(task["seconds"])
+    pathlib.Path(task["finished"]).write_text("")
+    return {}
+
+
+if __name__ == "__main__":
+    from gaitsim.sweep import Sweep
+
+    with Sweep(slow, workers=1) as sweep:
+        sweep.map({"a": {"seconds": 20, "started": sys.argv[1], "finished": sys.argv[2]}})
+'''
+
+
+def test_an_interrupted_sweep_ends_its_workers(tmp_path):
+    """Ctrl-C ends the worker processes with the sweep: the run they held is not finished
+    (nobody would read it) before the command can exit."""
+    script, started, finished = tmp_path / "slow.py", tmp_path / "started", tmp_path / "finished"
+    script.write_text(SLOW)
+    sweep = subprocess.Popen([sys.executable, str(script), str(started), str(finished)],
+                             cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 120
+    while not started.exists() and time.monotonic() < end:
+        time.sleep(0.05)
+    assert started.exists()
+    sweep.send_signal(signal.SIGINT)
+    _, stderr = sweep.communicate(timeout=120)
+    assert "KeyboardInterrupt" in stderr
+    assert not finished.exists()

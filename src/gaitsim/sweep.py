@@ -133,8 +133,8 @@ class Sweep:
                             continue
                         yield futures[future], result
                         todo.pop(futures[future])
-            except BaseException:
-                self._shutdown()
+            except BaseException:  # an interrupt or an error: nobody will read the runs held
+                self._shutdown(stop_workers=True)
                 raise
             if todo:
                 self._shutdown()
@@ -145,9 +145,15 @@ class Sweep:
                                            f"times{'' if self.ran else NOTHING_RAN}")
                 print(f"a worker died: {len(todo)} runs start again", file=self.log)
 
-    def _shutdown(self) -> None:
+    def _shutdown(self, stop_workers: bool = False) -> None:
+        """Let the pool go; with ``stop_workers`` its processes end at once (SIGTERM) instead
+        of finishing the runs they hold, for which the process would wait at its exit."""
         if self._pool is not None:
+            held = getattr(self._pool, "_processes", None) or {}  # the executor's, by pid
+            workers = list(held.values()) if stop_workers else []
             self._pool.shutdown(wait=False, cancel_futures=True)
+            for worker in workers:
+                worker.terminate()
             self._pool = None
 
     def _dask(self, todo: dict):
