@@ -7,9 +7,14 @@ knee 0.396 m, knee to ankle 0.43 m), with the revolute axes of gaitsim's skeleto
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from gaitsim.body.skeleton import COORDINATES, leg_revolutes
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 HIP_HALF_WIDTH = 0.0835  # m, from the hip-centre midpoint to either hip centre
 THIGH_LENGTH = 0.396  # m, hip centre to knee centre
@@ -31,7 +36,7 @@ def ankle_positions(q: np.ndarray, side: str) -> np.ndarray:
     return hip + thigh.apply([0.0, 0.0, -THIGH_LENGTH]) + shank.apply([0.0, 0.0, -SHANK_LENGTH])
 
 
-def _chain(revolutes, col: dict[str, np.ndarray]) -> "Rotation":
+def _chain(revolutes, col: dict[str, np.ndarray]) -> Rotation:
     """The rotation of a chain of revolutes, each about its own axis by its angle."""
     from scipy.spatial.transform import Rotation
 
