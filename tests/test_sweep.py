@@ -159,7 +159,7 @@ def test_a_script_without_the_main_guard_is_told_so(tmp_path):
     assert 'if __name__ == "__main__":' in done.stderr.splitlines()[-1]
 
 
-SLOW = '''import pathlib, sys, time
+SLOW = '''import pathlib, sys, time  # a sweep of one slow run, as a script that Ctrl-C reaches
 
 
 def slow(task):
@@ -170,8 +170,11 @@ def slow(task):
 
 
 if __name__ == "__main__":
+    import signal
+
     from gaitsim.sweep import Sweep
 
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # as at a terminal, whatever CI set
     with Sweep(slow, workers=1) as sweep:
         sweep.map({"a": {"seconds": 20, "started": sys.argv[1], "finished": sys.argv[2]}})
 '''
