@@ -198,8 +198,8 @@ def test_a_toe_tap_after_toe_off_is_no_heel_strike():
     matter, and the first sample's state is no landing."""
     t = np.round(np.arange(0.0, 1.5, 0.001), 3)
     w = np.where((t < 0.6) | ((t >= 0.64) & (t < 0.645)) | (t >= 1.0), 1.0, 0.0)
-    whole, _ = landings(t, w, np.concatenate([w[:1], w[:-1]]), None)
+    whole, _ = landings(t, w, None, None)
     assert t[whole].tolist() == [1.0] and 0.04 < MIN_SWING
-    first, lifted = landings(t[:700], w[:700], np.concatenate([w[:1], w[:699]]), None)
-    second, _ = landings(t[700:], w[700:], w[699:-1], lifted)
+    first, lifted = landings(t[:700], w[:700], None, None)
+    second, _ = landings(t[700:], w[700:], w[699], lifted)
     assert first.size == 0 and t[700 + second].tolist() == [1.0]

@@ -149,8 +149,8 @@ class Sweep:
         """Let the pool go; with ``stop_workers`` its processes end at once (SIGTERM) instead
         of finishing the runs they hold, for which the process would wait at its exit."""
         if self._pool is not None:
-            held = getattr(self._pool, "_processes", None) or {}  # the executor's, by pid
-            workers = list(held.values()) if stop_workers else []
+            held = (getattr(self._pool, "_processes", None) or {}) if stop_workers else {}
+            workers = list(held.values())  # the executor's processes, by pid
             self._pool.shutdown(wait=False, cancel_futures=True)
             for worker in workers:
                 worker.terminate()

@@ -25,15 +25,17 @@ def heel_strikes(result: Result, foot: int) -> np.ndarray:
     """Times [s] at which a foot's support weight rises through ON after a swing of at least
     MIN_SWING (0 right, 1 left)."""
     w = result.support_weights[:, foot]
-    up, _ = landings(result.t, w, np.concatenate([w[:1], w[:-1]]), None)
+    up, _ = landings(result.t, w, None, None)
     return result.t[up]
 
 
-def landings(t: np.ndarray, w: np.ndarray, before: np.ndarray,
+def landings(t: np.ndarray, w: np.ndarray, previous: float | None,
              lifted: float | None) -> tuple[np.ndarray, float | None]:
     """Indices of the samples at which the support weight w rises through ON after at least
-    MIN_SWING below it (before: w one sample earlier; lifted: when it last fell below ON, None
-    if not yet), and when it last fell below ON by the chunk's end."""
+    MIN_SWING below it (previous: w at the sample before t[0], None at a walk's start, whose
+    first sample is then no change; lifted: when it last fell below ON, None if not yet), and
+    when it last fell below ON by the chunk's end."""
+    before = np.concatenate([w[:1] if previous is None else [previous], w[:-1]])
     down = np.flatnonzero((before >= ON) & (w < ON))
     up = np.flatnonzero((before < ON) & (w >= ON))
     kept = []
@@ -87,8 +89,7 @@ class Strides:
         power, torque = joint_power(chunk), joint_torques(chunk)
         dt = np.diff(t, prepend=t[0] if self.last_t is None else self.last_t)
         self.last_t = float(t[-1])
-        before = np.concatenate([w[:1] if self.weight is None else [self.weight], w[:-1]])
-        up, self.lifted = landings(t, w, before, self.lifted)
+        up, self.lifted = landings(t, w, self.weight, self.lifted)
         edges = [0, *up.tolist(), len(t)]
         for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
             if k > 0:

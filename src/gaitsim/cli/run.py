@@ -99,6 +99,7 @@ def _pattern(args):
 def _subject(args, pattern):
     """The body walked: as options.subject makes it, except that a trial walked without
     --height or --subject gets the height its kinematics imply (patterns/stature.py)."""
+    height = None
     if args.trial and args.height is None and args.subject is None:
         stature = pattern.provenance["stature"]
         if stature is None:
@@ -107,8 +108,6 @@ def _subject(args, pattern):
         print(f"gaitsim walk: height {stature['height_m']:.3f} m, {stature['how']} "
               f"(--height to give it)", file=sys.stderr)
         height = stature["height_m"]
-    else:
-        height = None
     if args.trial and args.mass is None and args.subject is None:
         print(f"gaitsim walk: mass {load_subject().mass:g} kg, the average male's (--mass to "
               f"give the subject's)", file=sys.stderr)
