@@ -211,3 +211,17 @@ def test_the_steps_residuals_make_up_the_whole_trials(fitted):
         mean_square = sum(s["samples"] * s["rms"][name] ** 2 for s in steps) / sum(
             s["samples"] for s in steps)
         assert np.sqrt(mean_square) == pytest.approx(factor * whole["rms"], rel=1e-9), name
+
+
+def test_a_fitted_pattern_is_the_pattern_its_file_holds(fitted, tmp_path):
+    """A walk on a freshly fitted pattern (`gaitsim walk --trial`) and one on its file
+    (`gaitsim fit`, then `--pattern`) are the same walk: the fit keeps the file's values."""
+    from gaitsim.patterns.pattern import GaitPattern
+
+    for name, trial in fitted.items():
+        path = tmp_path / "pattern.json"
+        trial.pattern.to_json(path)
+        read = GaitPattern.from_json(path)
+        assert read.period == trial.pattern.period, name
+        assert np.array_equal(read.coefficients, trial.pattern.coefficients), name
+        assert read.provenance == trial.pattern.provenance, name

@@ -145,7 +145,8 @@ def subject11(trials):
 def test_subject11s_own_trial_walks_on_its_body(subject11, rate):
     """Another subject's walk (issue 14): subject11's pattern on its own body, with the toes
     foot, 20 s without support as the default walk must; replayed 15 % slower, it still does
-    not fall.  (15 % faster it falls or not by the pattern's 11th digit: docs/walking.md.)"""
+    not fall.  (15 % faster it walks too, but 1.14 or 1.16 times as fast it falls:
+    docs/walking.md.)"""
     pattern, height, mass = subject11
     walk = gaitsim.Walk(pattern=pattern.replayed(rate), height=height, mass=mass, foot="toes")
     result, s = _walk(walk)

@@ -148,6 +148,13 @@ class GaitPattern:
         coefficients = np.hstack([c[:, :2 + n], zeros, c[:, 2 + n:], zeros])
         return GaitPattern(self.period, coefficients, self.provenance, self.residuals)
 
+    def as_stored(self) -> GaitPattern:
+        """This pattern's period, coefficients and provenance as its JSON file holds them (to
+        DECIMALS), so that a walk on a freshly fitted pattern is the walk on its file, bit for
+        bit, and does not depend on the last bits of a least-squares solution."""
+        return GaitPattern(_rounded(self.period), _rounded(self.coefficients.tolist()),
+                           _rounded(self.provenance), self.residuals)
+
     def to_json(self, path: str | Path) -> None:
         """Write the pattern as JSON, atomically (temp file + os.replace), reproducibly."""
         path = Path(path)

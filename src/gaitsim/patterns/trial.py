@@ -54,8 +54,9 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
     coefficients = fit_coefficients(s, q, clock.period, harmonics, kin.neutral)
     provenance = _provenance(motion, grf, kin, events, clock, belt, frame, ground) | {
         "stature": stature}
-    pattern = GaitPattern(clock.period, coefficients, provenance,
-                          residuals(s, q, clock.period, coefficients, kin.neutral))
+    stored = GaitPattern(clock.period, coefficients, provenance).as_stored()
+    pattern = GaitPattern(stored.period, stored.coefficients, stored.provenance,
+                          residuals(s, q, stored.period, stored.coefficients, kin.neutral))
     warnings = tuple(n for n in kin.notes if n.startswith(str(kin.path))) + (
         plates.warnings if plates else ())
     return FittedTrial(pattern, s, q, events, clock, warnings)
