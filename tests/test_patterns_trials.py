@@ -16,6 +16,7 @@ from gaitsim.patterns.events import events_from_forces, events_from_kinematics
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import to_gaitsim
+from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.overground import estimate_belt_speed
 from gaitsim.patterns.trial import fit_trial
 
@@ -216,8 +217,6 @@ def test_the_steps_residuals_make_up_the_whole_trials(fitted):
 def test_a_fitted_pattern_is_the_pattern_its_file_holds(fitted, tmp_path):
     """A walk on a freshly fitted pattern (`gaitsim walk --trial`) and one on its file
     (`gaitsim fit`, then `--pattern`) are the same walk: the fit keeps the file's values."""
-    from gaitsim.patterns.pattern import GaitPattern
-
     for name, trial in fitted.items():
         path = tmp_path / "pattern.json"
         trial.pattern.to_json(path)
