@@ -35,6 +35,31 @@ class ContactParameters:
         return list(asdict(self).values())
 
 
+@dataclass(frozen=True)
+class HeelPad:
+    """The heelpad foot's heel: its two heel points follow the same law with k, cmax and h
+    scaled by these ratios, a softer pad that spreads the strike over a deeper penetration.
+    The other points, and every point of the other feet, keep the law's own constants; as
+    ratios, the pad follows any change of k, cmax and h."""
+
+    k_ratio: float = param(1.0, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(2.0, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+
+    def __post_init__(self):
+        check(self, "heel.")
+
+    def as_list(self) -> list[float]:
+        return list(asdict(self).values())
+
+
+def padded_law(law, pad):
+    """The law's constants (k, cmax, h, mu, lambda, eps) at a heel point under the pad's
+    ratios (k_ratio, cmax_ratio, h_ratio)."""
+    k, cmax, h, *rest = law
+    return [k * pad[0], cmax * pad[1], h * pad[2], *rest]
+
+
 def damping(p, cmax, h):
     """c(p) = cmax |3 p^2/h^2 - 2 p^3/h^3| for p < h, cmax beyond: zero at touch-down."""
     ramp = cmax * ca.fabs(3.0 * p**2 / h**2 - 2.0 * p**3 / h**3)

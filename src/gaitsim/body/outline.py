@@ -64,7 +64,7 @@ def _feet(subject: Subject, side: str) -> list[Frustum]:
     at the MTP axis)."""
     foot = subject.segments["foot"]
     x0, z = -subject.heel_to_ankle, -subject.ankle_height + foot.proximal_diameter / 2
-    if subject.foot_model == "paper":
+    if subject.foot_model != "toes":
         return [Frustum(f"foot_{side}", side, (x0, 0.0, z), FORWARD, foot.length,
                         foot.proximal_diameter, foot.distal_diameter, foot.mass_properties())]
     parts = foot_parts(subject)

@@ -10,6 +10,11 @@ on the rear foot; the toe point moves to the toes.  Both parts are pieces of the
 the foot's mass, centre of mass and Table 1 figures are unchanged.  The MTP angle is not driven
 by the pattern (the measured trials lock it at 0): a passive spring-damper (control/toes.py)
 holds it, and its motion comes from the dynamics.
+
+``heelpad``: the paper's rigid foot and five points, with a softer heel: its two heel points
+follow the paper's law with their own k, cmax and h (contact.HeelPad).  A shoe's heel and the
+heel's fat pad are softer than its forefoot, and the paper's rigid heel takes the weight within
+15 ms of touching down, where the force plates show a smooth rise (docs/walking.md).
 """
 
 from __future__ import annotations
@@ -18,9 +23,10 @@ from dataclasses import dataclass
 
 from gaitsim.body.frustum import FrustumMass, frustum_mass
 
-FOOT_MODELS = ("paper", "toes")
+FOOT_MODELS = ("paper", "toes", "heelpad")
 DEFAULT_FOOT = "paper"
 TOE_POINTS = ("toe",)  # the contact points carried by the toes in the toes model
+HEEL_POINTS = ("heel_medial", "heel_lateral")  # the points under the heelpad foot's pad
 
 
 @dataclass(frozen=True)

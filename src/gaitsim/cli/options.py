@@ -35,8 +35,9 @@ def add_body(command) -> None:
 
 def add_foot(command) -> None:
     command.add_argument("--foot", choices=FOOT_MODELS, help="the feet's model: paper (one "
-                         "rigid body, the paper's five points) or toes (a toe segment on a "
-                         f"passive MTP joint) (default: {DEFAULT_FOOT})")
+                         "rigid body, the paper's five points), toes (a toe segment on a "
+                         "passive MTP joint) or heelpad (the paper's foot with a softer heel) "
+                         f"(default: {DEFAULT_FOOT})")
 
 
 def add_integrator(command) -> None:

@@ -1,6 +1,6 @@
 """The default walk's feedback gains: what `gaitsim tune` found, read from the shipped
-data/tuned_walk.json, and for the toes foot from data/tuned_walk_toes.json (the files also say
-how they were found).  This file is where their values come from; BOUNDS are where the search
+data/tuned_walk.json, for the toes foot from data/tuned_walk_toes.json and for the heelpad foot
+from data/tuned_walk_heelpad.json (the files also say how they were found).  This file is where their values come from; BOUNDS are where the search
 may take them.
 
 The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
@@ -23,7 +23,8 @@ BOUNDS = {
     "delta_swing": (0.05, 2.0),                         # swing leg in the world [rad/rad]
 }
 STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll", "delta_swing")
-FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json"}  # per foot model
+FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
+         "heelpad": "tuned_walk_heelpad.json"}  # per foot model
 
 
 def _read(name: str) -> dict[str, float]:

@@ -32,11 +32,13 @@ COMPILED_FROM = ("common", "body", "contact.py", "control", "patterns", "dynamic
 
 
 def cache_key(model: Model) -> str:
-    """Changes whenever the compiled code could: the model's text, the parameter layout, the
-    compiler flags, the versions, and every source file of the layers the compiled code is
-    made of (COMPILED_FROM; a new file there counts without being named)."""
+    """Changes whenever the compiled code could: the model's text, its foot model (the heel
+    pad has the paper foot's text), the parameter layout, the compiler flags, the versions,
+    and every source file of the layers the compiled code is made of (COMPILED_FROM; a new
+    file there counts without being named)."""
     h = hashlib.sha256()
-    for part in (model.biomod, repr(LAYOUT), OPT_LEVEL, ca.__version__, VERSION):
+    for part in (model.biomod, model.subject.foot_model, repr(LAYOUT), OPT_LEVEL,
+                 ca.__version__, VERSION):
         h.update(part.encode())
     root = Path(__file__).parents[1]
     files = sorted(f for name in COMPILED_FROM for f in

@@ -16,8 +16,9 @@ import casadi as ca
 
 from gaitsim.body.biomod import biomod_text, marker_names
 from gaitsim.body.skeleton import N_Q, coordinates
-from gaitsim.body.subject import N_POINTS, Subject
-from gaitsim.contact import point_force
+from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, Subject
+from gaitsim.body.toes import HEEL_POINTS
+from gaitsim.contact import padded_law, point_force
 from gaitsim.control.driving import driving_torque
 from gaitsim.control.phases import support_weight
 from gaitsim.control.stabilisers import target_offsets
@@ -42,6 +43,7 @@ class Model:
         self.n_q = len(self.coordinates)
         self.outputs = outputs(self.n_q)
         self.marker_names = marker_names()
+        self.padded = padded_points(subject.foot_model)
 
     @cached_property
     def biorbd(self):
@@ -121,7 +123,7 @@ class Model:
         b = LAYOUT.split(p)
         target, dtarget = targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
-        forces = contact_forces(pos, vel, b)
+        forces = contact_forces(pos, vel, b, self.padded)
         weights, feet_y = feet(pos, forces)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
                                  b["stabilisers"], feet_y)
@@ -189,10 +191,27 @@ class Model:
                            ["kinetic", "potential", "linear", "angular"])
 
 
-def contact_forces(pos, vel, b: dict):
-    """The ground's force (3 x 10) on each contact point, from the split parameter vector b."""
+def padded_points(foot_model: str) -> tuple[int, ...]:
+    """The contact points (of both feet's N_POINTS) under a heel pad: the heelpad foot's heel
+    points, none for the other feet."""
+    if foot_model != "heelpad":
+        return ()
+    per_foot = len(CONTACT_POINTS)
+    return tuple(side * per_foot + CONTACT_POINTS.index(name)
+                 for side in (0, 1) for name in HEEL_POINTS)
+
+
+def point_law(b: dict, i: int, padded: tuple[int, ...]) -> list:
+    """The contact law's constants at point i: the pad's under a padded point."""
+    law = ca.vertsplit(b["contact"])
+    return padded_law(law, ca.vertsplit(b["heel"])) if i in padded else law
+
+
+def contact_forces(pos, vel, b: dict, padded: tuple[int, ...] = ()):
+    """The ground's force (3 x 10) on each contact point, from the split parameter vector b
+    (padded: the points under a heel pad)."""
     return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],
-                                                      *ca.vertsplit(b["contact"]))
+                                                      *point_law(b, i, padded))
                         for i in range(N_POINTS)])
 
 

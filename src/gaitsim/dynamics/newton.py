@@ -9,7 +9,8 @@ from gaitsim.body.subject import N_POINTS
 from gaitsim.contact import point_force
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.virtual import leg_shares
-from gaitsim.dynamics.equations import Model, contact_forces, foot_fz, targets, weights_of
+from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, point_law, targets,
+                                        weights_of)
 from gaitsim.dynamics.layout import LAYOUT
 
 
@@ -60,21 +61,24 @@ def _newton_parts(model: Model, t, x, p):
     b = LAYOUT.split(p)
     pos, vel, jac, _ = model.contact_kinematics(q, qdot)
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
-    force = b["contact_on"] * point_force(d, v, *ca.vertsplit(b["contact"]))
-    slopes = ca.Function("slopes", [d, v, p], [ca.jacobian(force, d), ca.jacobian(force, v)])
+    slopes = {}
+    for padded in {i in model.padded for i in range(N_POINTS)}:
+        force = b["contact_on"] * point_force(d, v, *point_law(b, 0, (0,) if padded else ()))
+        slopes[padded] = ca.Function("slopes_heel" if padded else "slopes", [d, v, p],
+                                     [ca.jacobian(force, d), ca.jacobian(force, v)])
     toes = n - N_Q
     mtp_k, mtp_d = (ca.repmat(v, toes, 1) for v in ca.vertsplit(b["mtp"]))
     stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"], mtp_k))
     damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"], mtp_d))
     fz_by_q, fz_by_qdot = [ca.MX(1, n), ca.MX(1, n)], [ca.MX(1, n), ca.MX(1, n)]
     for i in range(N_POINTS):
-        by_position, by_velocity = slopes(pos[:, i], vel[:, i], p)
+        by_position, by_velocity = slopes[i in model.padded](pos[:, i], vel[:, i], p)
         stiffness += jac[i].T @ by_position @ jac[i]
         damping += jac[i].T @ by_velocity @ jac[i]
         foot = i // (N_POINTS // 2)
         fz_by_q[foot] += by_position[2, :] @ jac[i]
         fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
-    fz_feet = foot_fz(contact_forces(pos, vel, b))
+    fz_feet = foot_fz(contact_forces(pos, vel, b, model.padded))
     maps = _leg_maps(model, q, qdot, pos, jac)
     shares = leg_shares(weights_of(fz_feet))
     joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1], ca.MX(toes, 6))

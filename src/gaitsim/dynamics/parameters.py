@@ -9,7 +9,7 @@ from typing import Protocol
 import numpy as np
 
 from gaitsim.body.skeleton import N_Q
-from gaitsim.contact import ContactParameters
+from gaitsim.contact import ContactParameters, HeelPad
 from gaitsim.control.driving import DrivingTorques
 from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
@@ -27,7 +27,8 @@ class Pattern(Protocol):
 @dataclass(frozen=True)
 class ModelParameters:
     """Everything of a run that enters p: contact law, driving torques, supporting wrench,
-    stabilisers and the toes' MTP joints (used by the toes foot only)."""
+    stabilisers, the toes' MTP joints (used by the toes foot only) and the heel pad (used by
+    the heelpad foot only)."""
 
     contact: ContactParameters = field(default_factory=ContactParameters)
     driving: DrivingTorques = field(default_factory=DrivingTorques)
@@ -35,6 +36,7 @@ class ModelParameters:
     stabilisers: Stabilisers = field(default_factory=Stabilisers)
     contact_on: bool = True
     mtp: MtpJoint = field(default_factory=MtpJoint)
+    heel: HeelPad = field(default_factory=HeelPad)
 
 
 def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
@@ -53,6 +55,7 @@ def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
         kappa=params.driving.kappa(), nu=params.driving.nu(), psi=params.support.psi(),
         eta=params.support.eta(), support_on=params.support.switches(),
         virtual_on=params.support.virtual_switches(),
-        stabilisers=params.stabilisers.as_list(), push=push, mtp=params.mtp.as_list(), t0=t0,
+        stabilisers=params.stabilisers.as_list(), push=push, mtp=params.mtp.as_list(),
+        heel=params.heel.as_list(), t0=t0,
         period=pattern.period, pattern=padded.ravel())
 

@@ -1,0 +1,101 @@
+"""The heelpad foot (body/toes.py, contact.HeelPad): the paper's rigid foot whose two heel points
+follow the paper's law with their own k, cmax and h; every other point, and every point of the
+paper foot, keeps the law's own constants."""
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import gaitsim
+from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, load_subject, with_foot
+from gaitsim.cli import main
+from gaitsim.contact import ContactParameters, HeelPad, point_force
+from gaitsim.dynamics import LAYOUT, Model, ModelParameters, pack_parameters
+from gaitsim.dynamics.build import cache_key
+from gaitsim.walking import tuned_gains
+from gaitsim.walking.scenarios import HeldPose
+
+HEELS = {0, 1, 5, 6}  # heel_medial and heel_lateral of the right foot, then the left's
+
+
+def _contact(model: Model) -> ca.Function:
+    """(x, p) -> the points' positions, velocities and contact forces (3 x 10 each)."""
+    t, x, p = model.symbols
+    r = model.terms(t, x, p)
+    return ca.Function("contact", [x, p], [r["positions"], r["velocities"], r["forces"]])
+
+
+def _states(n: int) -> np.ndarray:
+    """Random poses with the feet in and out of the ground, moving down and sideways."""
+    rng = np.random.default_rng(4)
+    x = np.zeros((n, 2 * N_Q))
+    x[:, :N_Q] = rng.uniform(-0.15, 0.15, (n, N_Q))
+    x[:, 2] = rng.uniform(0.90, 0.93, n)
+    x[:, N_Q:] = rng.uniform(-0.5, 0.5, (n, N_Q))
+    x[:, N_Q + 2] = rng.uniform(-0.6, -0.1, n)  # the trunk, and so the feet, moving down
+    return x
+
+
+def _law(d, v, c: ContactParameters) -> np.ndarray:
+    return np.array(point_force(d, v, c.k, c.cmax, c.h, c.mu, c.lambda_, c.eps)).ravel()
+
+
+def test_the_heel_points_are_the_pads_and_the_others_the_laws():
+    """Each point's force is the paper's law at its own position and velocity: with k, cmax and
+    h times the pad's ratios at the heel points, with the law's own constants elsewhere."""
+    pad = HeelPad(k_ratio=0.8, cmax_ratio=0.4, h_ratio=1.7)
+    params = ModelParameters(heel=pad)
+    c = params.contact
+    padded = ContactParameters(k=c.k * 0.8, cmax=c.cmax * 0.4, h=c.h * 1.7)
+    contact = _contact(Model(with_foot(load_subject(), "heelpad")))
+    p = pack_parameters(params, HeldPose(np.zeros(N_Q)))
+    differs = 0
+    for x in _states(12):
+        pos, vel, forces = (np.array(a) for a in contact(x, p))
+        for i in range(N_POINTS):
+            want = _law(pos[:, i], vel[:, i], padded if i in HEELS else c)
+            np.testing.assert_allclose(forces[:, i], want, rtol=1e-12, atol=1e-9)
+            if i in HEELS and forces[2, i] > 0.0:
+                differs += not np.allclose(forces[:, i], _law(pos[:, i], vel[:, i], c))
+    assert differs >= 5  # the pad really acts: heel points in the ground, not at the law's force
+
+
+def test_the_heel_points_are_the_ones_named_heel():
+    assert {CONTACT_POINTS[i % 5] for i in HEELS} == {"heel_medial", "heel_lateral"}
+    assert Model(with_foot(load_subject(), "heelpad")).padded == tuple(sorted(HEELS))
+    assert Model(load_subject()).padded == ()
+
+
+def test_the_paper_foot_does_not_see_the_pad():
+    """The paper foot's forces are the law's at every point, whatever p's pad holds."""
+    contact = _contact(Model(load_subject()))
+    plain = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)))
+    padded = plain.copy()
+    padded[LAYOUT.slices()["heel"]] = (0.3, 0.1, 4.0)
+    for x in _states(6):
+        a, b = (np.array(contact(x, p)[2]) for p in (plain, padded))
+        assert np.array_equal(a, b)
+
+
+def test_each_foot_model_compiles_to_its_own_library():
+    """The heelpad foot has the paper foot's bodies (the same model text) but other code."""
+    keys = {foot: cache_key(Model(with_foot(load_subject(), foot)))
+            for foot in ("paper", "toes", "heelpad")}
+    assert len(set(keys.values())) == 3
+
+
+@pytest.mark.parametrize("field, value", [("cmax_ratio", -0.1), ("h_ratio", 0.0),
+                                          ("k_ratio", 50.0)])
+def test_out_of_bounds_ratios_are_named(field, value):
+    with pytest.raises(gaitsim.InputError, match=f"heel.{field}"):
+        HeelPad(**{field: value})
+
+
+def test_the_heelpad_foot_walks_with_its_own_gains(tmp_path, capsys):
+    pad, paper = tuned_gains("heelpad"), tuned_gains()
+    assert pad != paper
+    assert gaitsim.Walk(foot="heelpad").params.support.components["z"].psi == pad["psi_z"]
+    assert main(["walk", "--foot", "heelpad", "--duration", "0.2", "--out",
+                 str(tmp_path / "w"), "--quiet"]) == 0
+    assert (tmp_path / "w").is_dir()
