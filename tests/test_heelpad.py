@@ -11,10 +11,12 @@ from gaitsim.body.skeleton import N_Q
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, load_subject, with_foot
 from gaitsim.cli import main
 from gaitsim.contact import ContactParameters, HeelPad, point_force
-from gaitsim.dynamics import LAYOUT, Model, ModelParameters, pack_parameters
+from gaitsim.control.stabilisers import Stabilisers
+from gaitsim.control.support import SupportingWrench
+from gaitsim.dynamics import LAYOUT, Model, ModelParameters, compile_model, pack_parameters
 from gaitsim.dynamics.build import cache_key
 from gaitsim.walking import tuned_gains
-from gaitsim.walking.scenarios import HeldPose
+from gaitsim.walking.scenarios import HeldPose, stand
 
 HEELS = {0, 1, 5, 6}  # heel_medial and heel_lateral of the right foot, then the left's
 
@@ -76,6 +78,32 @@ def test_the_paper_foot_does_not_see_the_pad():
     for x in _states(6):
         a, b = (np.array(contact(x, p)[2]) for p in (plain, padded))
         assert np.array_equal(a, b)
+
+
+@pytest.fixture(scope="module")
+def heelpad():
+    """The average male with the heelpad foot, compiled."""
+    return compile_model(Model(with_foot(load_subject(), "heelpad")))
+
+
+def test_the_newton_jacobian_has_the_pads_damping(heelpad):
+    """Standing at rest on the ground, with nothing but the normal contact forces and the
+    driving torques depending on the velocities (support, stabilisers and friction off: the
+    friction's eps makes its slope at rest differ from a difference quotient's), the Newton
+    Jacobian's velocity block is the exact one: central differences of f agree to 1e-6, the
+    heels' damping included (their penetration lies inside the pad's ramp)."""
+    params = ModelParameters(contact=ContactParameters(mu=0.0), support=SupportingWrench.off(),
+                             stabilisers=Stabilisers.off())
+    x, params, pattern = stand(heelpad.model.subject, params)
+    p = pack_parameters(params, pattern, 0.0)
+    j = np.array(heelpad.jacobian()(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
+    f = lambda xx: np.array(heelpad.dae(0.0, xx, [], p, [])[0]).ravel()
+    h = 1e-7
+    fd = np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(2 * N_Q)[N_Q:]])
+    block = j[N_Q:, N_Q:]
+    assert np.linalg.norm(block - fd[N_Q:]) < 1e-6 * np.linalg.norm(fd[N_Q:])
+    heels = -heelpad.evaluate_outputs(np.zeros(1), x[None], p)["positions"][0, sorted(HEELS), 2]
+    assert np.all((0.0 < heels) & (heels < 2.0 * params.contact.h))
 
 
 def test_each_foot_model_compiles_to_its_own_library():
