@@ -9,7 +9,7 @@ import pytest
 from gaitsim.body.subject import load_subject
 from gaitsim.cli import main
 from gaitsim.common.errors import InputError
-from gaitsim.sensitivity import GROUPS, PARAMETERS, _nominal, _value, changed_walk, select
+from gaitsim.sensitivity import GROUPS, PARAMETERS, _nominal, _value, changed_walk, has, select
 
 WALK = {"subject": asdict(load_subject()), "pattern": None}
 
@@ -26,7 +26,7 @@ def _everything(walk, settings) -> dict:
 def test_every_parameter_changes_by_its_factor_and_alone():
     nominal = _nominal(json.dumps(WALK, sort_keys=True))
     assert {PARAMETERS[n] for n in PARAMETERS} == set(GROUPS)
-    assert len(PARAMETERS) == 3 + 18 + 6 + 4 + 12 + 16
+    assert len(PARAMETERS) == 3 + 18 + 6 + 4 + 12 + 16 + 5
     before = _everything(nominal, changed_walk(nominal, "integrator.rtol", 1.0)[1])
     for name in PARAMETERS:
         walk, settings = changed_walk(nominal, name, 1.2)
@@ -52,6 +52,17 @@ def test_names_and_groups():
         select("contact.k,contact.stiffness")
 
 
+def test_a_foot_models_own_parameters_belong_to_its_walks_alone():
+    with pytest.raises(InputError, match="names no parameter of a walk on the paper foot"):
+        select("foot")
+    assert select("foot", "heelpad") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio"]
+    assert select("foot", "toes") == ["mtp.stiffness", "mtp.damping"]
+    assert len(select(None)) == len(PARAMETERS) - 5
+    assert all(has(n, "heelpad") for n in select(None, "heelpad"))
+    with pytest.raises(InputError, match="heel.h_ratio belongs to the heelpad foot"):
+        select("contact.k,heel.h_ratio")
+
+
 def test_the_command_writes_its_tables_and_resumes(tmp_path, capsys, compiled):
     out = tmp_path / "sens"
     argv = ["sensitivity", "--parameters", "contact.k,stabilisers.delta_y", "--duration", "3",
@@ -75,6 +86,7 @@ def test_the_command_writes_its_tables_and_resumes(tmp_path, capsys, compiled):
     (["--fraction", "0"], "strictly between 0 and 1"),
     (["--fraction", "1.5"], "strictly between 0 and 1"),
     (["--scheduler", "tcp://127.0.0.1:9"], "does not answer"),
+    (["--parameters", "mtp.stiffness"], "mtp.stiffness belongs to the toes foot"),
 ])
 def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, extra, message):
     out = tmp_path / "sens"
@@ -101,6 +113,7 @@ def test_a_grid_walks_every_combination_and_resumes(tmp_path, capsys, compiled):
 @pytest.mark.parametrize("vary, message", [
     ("contact.kk=1,2", "expected NAME=F1,F2"), ("contact.k", "expected NAME=F1,F2"),
     ("contact.k=1,-2", "must be positive numbers"), ("contact.k=a", "must be positive numbers"),
+    ("heel.cmax_ratio=0.5,1", "heel.cmax_ratio belongs to the heelpad foot"),
 ])
 def test_a_bad_grid_exits_2_and_writes_nothing(tmp_path, capsys, vary, message):
     out = tmp_path / "grid"

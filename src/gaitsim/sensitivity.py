@@ -2,7 +2,9 @@
 
 The paper's five groups: integrator settings; segment dimensions and masses (and the body's
 other lengths); contact parameters and the contact points' positions; stabiliser gains (the
-yaw, lateral and virtual-support gains that `gaitsim tune` finds); driving-torque gains.  Each
+yaw, lateral and virtual-support gains that `gaitsim tune` finds); driving-torque gains; and a
+sixth, the parameters of the foot models beyond the paper's (the heel pad's ratios, the MTP
+spring), for the foot that has them.  Each
 parameter is multiplied by 1 - fraction and by 1 + fraction; the walk's effects
 (analysis/effects.py) are compared with the nominal walk's.  The gains are the nominal walk's,
 scaled to its body once: a changed segment changes the body, not its controller.
@@ -23,7 +25,8 @@ from gaitsim.simulate import IntegratorSettings
 from gaitsim.walk import Walk
 from gaitsim.walking import TUNABLE
 
-GROUPS = ("integrator", "body", "contact", "stabilisers", "driving")
+GROUPS = ("integrator", "body", "contact", "stabilisers", "driving", "foot")
+FOOT_PARAMETERS = {"heel": "heelpad", "mtp": "toes"}  # a foot model's own parameter groups
 SEGMENTS = ("upper_trunk", "lower_trunk", "thigh", "shank", "foot")
 KINDS = ("trunk_flexion", "hip_flexion", "hip_adduction", "hip_rotation", "knee_flexion",
          "knee_rotation", "ankle_dorsiflexion", "ankle_inversion")
@@ -39,17 +42,30 @@ PARAMETERS = {
     **{f"points.{n}": "contact" for n in POINT_SETS},
     **{f"stabilisers.{n}": "stabilisers" for n in TUNABLE},
     **{f"driving.{g}.{k}": "driving" for g in ("kappa", "nu") for k in KINDS},
+    **{f"heel.{n}": "foot" for n in ("k_ratio", "cmax_ratio", "h_ratio")},
+    **{f"mtp.{n}": "foot" for n in ("stiffness", "damping")},
 }
 
 
-def select(names: str | None) -> list[str]:
-    """Parameter names from a comma-separated list of names and group names (all if None)."""
+def has(name: str, foot: str) -> bool:
+    """Whether a parameter belongs to a walk on this foot model (a foot's own parameters
+    belong to that foot alone)."""
+    owner = FOOT_PARAMETERS.get(name.partition(".")[0])
+    return owner is None or owner == foot
+
+
+def select(names: str | None, foot: str = "paper") -> list[str]:
+    """Parameter names from a comma-separated list of names and group names (all if None),
+    those of a walk on this foot model."""
     if names is None:
-        return list(PARAMETERS)
+        return [p for p in PARAMETERS if has(p, foot)]
     out = []
     for name in (n.strip() for n in names.split(",") if n.strip()):
         if name in GROUPS:
-            out += [p for p, g in PARAMETERS.items() if g == name]
+            out += [p for p, g in PARAMETERS.items() if g == name and has(p, foot)]
+        elif name in PARAMETERS and not has(name, foot):
+            raise InputError(f"{name} belongs to the {FOOT_PARAMETERS[name.partition('.')[0]]} "
+                             f"foot, not to the {foot} foot", where="--parameters")
         elif name in PARAMETERS:
             out.append(name)
         else:
@@ -57,7 +73,7 @@ def select(names: str | None) -> list[str]:
                              "`gaitsim sensitivity --list` names every parameter",
                              where="--parameters")
     if not out:
-        raise InputError("names no parameter", where="--parameters")
+        raise InputError(f"names no parameter of a walk on the {foot} foot", where="--parameters")
     return list(dict.fromkeys(out))
 
 
@@ -115,6 +131,8 @@ def _value(walk: Walk, name: str) -> float:
         return s.proximal_diameter if what == "diameters" else getattr(s, what)
     if kind == "contact":
         return getattr(walk.params.contact, "lambda_" if rest == "lambda" else rest)
+    if kind in FOOT_PARAMETERS:
+        return getattr(getattr(walk.params, kind), rest)
     if kind == "points":
         points, axis = POINT_SETS[rest]
         return walk.subject.contact_points[points[0]][axis]
@@ -146,6 +164,9 @@ def changed_walk(walk: Walk, name: str, factor: float,
     if kind == "contact":
         field = "lambda_" if rest == "lambda" else rest
         p = replace(p, contact=replace(p.contact, **{field: getattr(p.contact, field) * factor}))
+    elif kind in FOOT_PARAMETERS:
+        group = getattr(p, kind)
+        p = replace(p, **{kind: replace(group, **{rest: getattr(group, rest) * factor})})
     elif kind == "stabilisers" and hasattr(p.stabilisers, rest):
         p = replace(p, stabilisers=replace(p.stabilisers, **{rest: _gain(p, rest) * factor}))
     elif kind == "stabilisers":

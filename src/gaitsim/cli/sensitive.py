@@ -88,7 +88,7 @@ def command(args) -> int:
     if args.list:
         print("\n".join(f"{n}  ({g})" for n, g in PARAMETERS.items()))
         return 0
-    names = select(args.parameters)
+    names = select(args.parameters, options.subject(args).foot_model)
     settings = SensitivitySettings(fraction=args.fraction, duration=options.duration(
         args.duration))
     walk, out = _checked(args), Path(args.out)
@@ -109,6 +109,7 @@ def command(args) -> int:
 
 def sweep_command(args) -> int:
     axes = [parse_axis(text) for text in args.vary]
+    select(",".join(name for name, _ in axes), options.subject(args).foot_model)  # this foot's
     walk, out = _checked(args), Path(args.out)
     todo = grid_tasks(walk, axes, options.duration(args.duration))
     runs, ran = _swept(args, "grid", todo, GRID)
