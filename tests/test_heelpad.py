@@ -16,7 +16,9 @@ from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import LAYOUT, Model, ModelParameters, compile_model, pack_parameters
 from gaitsim.dynamics.build import cache_key
 from gaitsim.walking import tuned_gains
+from gaitsim.simulate import simulate
 from gaitsim.walking.scenarios import HeldPose, stand
+from mujoco_forces import Engine
 
 HEELS = {0, 1, 5, 6}  # heel_medial and heel_lateral of the right foot, then the left's
 
@@ -104,6 +106,39 @@ def test_the_newton_jacobian_has_the_pads_damping(heelpad):
     assert np.linalg.norm(block - fd[N_Q:]) < 1e-6 * np.linalg.norm(fd[N_Q:])
     heels = -heelpad.evaluate_outputs(np.zeros(1), x[None], p)["positions"][0, sorted(HEELS), 2]
     assert np.all((0.0 < heels) & (heels < 2.0 * params.contact.h))
+
+
+def _drop(compiled, params=None):
+    """Standing, dropped from 2 cm, the paper's support on: 0.6 s."""
+    x0, params, pattern = stand(compiled.model.subject, params)
+    x0[2] += 0.02
+    result = simulate(compiled, x0, params, pattern, 0.6, progress=False)
+    assert result.complete, result.message
+    return result
+
+
+def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heelpad, compiled):
+    """Through the impact and the settling MuJoCo's accelerations under the same applied
+    forces agree with ours (1e-8 of the acceleration scale).  The softer heel takes the
+    impact's peak off the heel points (against the paper foot's drop), and at rest the
+    feet carry the weight with the heels as deep as the paper's (k_ratio 1)."""
+    result = _drop(heelpad)
+    engine = Engine(heelpad.model.subject, heelpad.model.coordinates, heelpad.model.marker_names)
+    impact = int(np.argmax(result.point_forces[:, :, 2].sum(axis=1) > 0.0))
+    for i in [impact, impact + 2, impact + 10, impact + 50, len(result.t) - 1]:
+        ours = result.qddot[i]
+        theirs = engine.accelerations(result, i)
+        np.testing.assert_allclose(theirs, ours, rtol=0, atol=1e-8 * max(1.0, np.abs(ours).max()))
+    paper = _drop(compiled)
+    heels = sorted(HEELS)
+    peak = [r.point_forces[:, heels, 2].max() for r in (result, paper)]
+    assert peak[0] < 0.9 * peak[1]
+    weight = heelpad.model.subject.segment_mass * 9.81
+    last = result.t > 0.5
+    vertical = result.grf[last, :, 2].sum(axis=1) + result.supporting_wrench[last, 2]
+    assert np.max(np.abs(vertical / weight - 1.0)) < 1e-2
+    depth = [-r.point_positions[-1, heels, 2] for r in (result, paper)]
+    np.testing.assert_allclose(depth[0], depth[1], rtol=1e-3)
 
 
 def test_each_foot_model_compiles_to_its_own_library():

@@ -17,11 +17,11 @@ from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
 from gaitsim.control.toes import MtpJoint, mtp_torque
 from gaitsim.dynamics import Model, ModelParameters, compile_model, pack_parameters
-from gaitsim.export.mujoco import mjcf_text
 from gaitsim.simulate import IntegratorSettings, simulate
 from gaitsim.walk import Walk
 from gaitsim.walking.scenarios import HeldPose, stand
 from gaitsim.walking.stance import handover, needed_depth
+from mujoco_forces import Engine
 
 N_TOES = N_Q + 2
 
@@ -103,24 +103,6 @@ def test_free_flight_conserves_energy_with_the_mtp_spring(toes):
     assert np.max(np.abs(total - total[0])) / abs(total[0]) < 1e-7
 
 
-def _mujoco_accelerations(mj, data, order, result, i, mtp: MtpJoint, sites):
-    """MuJoCo's qacc (in our order) under the forces our model applied at sample i: contact
-    forces at the points, driving torques, the supporting wrench and the MTP torques."""
-    data.qpos[order], data.qvel[order] = result.q[i], result.qdot[i]
-    tau = np.zeros(len(order))
-    tau[:6] = result.supporting_wrench[i]
-    tau[6:N_Q] = result.driving_torques[i]
-    tau[N_Q:] = mtp_torque(result.q[i, N_Q:], result.qdot[i, N_Q:], mtp.stiffness, mtp.damping)
-    mujoco.mj_forward(mj, data)
-    data.qfrc_applied[:] = 0.0
-    data.qfrc_applied[order] = tau
-    for k, site in enumerate(sites):
-        mujoco.mj_applyFT(mj, data, result.point_forces[i, k], np.zeros(3),
-                          result.point_positions[i, k], mj.site_bodyid[site], data.qfrc_applied)
-    mujoco.mj_forward(mj, data)
-    return data.qacc[order].copy()
-
-
 def test_a_drop_onto_the_toes_settles_and_mujoco_agrees_on_the_accelerations(toes):
     """Standing pose dropped from 2 cm, the paper's support on: through the impact and the
     settling, MuJoCo's accelerations under the same applied forces agree with ours (1e-8 of
@@ -132,14 +114,11 @@ def test_a_drop_onto_the_toes_settles_and_mujoco_agrees_on_the_accelerations(toe
     result = simulate(toes, x0, params, pattern, 1.0, progress=False)
     assert result.complete, result.message
     assert result.coordinates[N_Q:] == MTP_NAMES
-    mj = mujoco.MjModel.from_xml_string(mjcf_text(subject))
-    data = mujoco.MjData(mj)
-    order = [mj.joint(n).qposadr[0] for n in toes.model.coordinates]
-    sites = [mj.site(n).id for n in toes.model.marker_names]
+    engine = Engine(subject, toes.model.coordinates, toes.model.marker_names)
     impact = int(np.argmax(result.point_forces[:, :, 2].sum(axis=1) > 0.0))
     for i in [impact, impact + 2, impact + 10, impact + 50, len(result.t) - 1]:
         ours = result.qddot[i]
-        theirs = _mujoco_accelerations(mj, data, order, result, i, params.mtp, sites)
+        theirs = engine.accelerations(result, i, params.mtp)
         np.testing.assert_allclose(theirs, ours, rtol=0, atol=1e-8 * max(1.0, np.abs(ours).max()))
     weight = subject.segment_mass * 9.81
     last = result.t > 0.8

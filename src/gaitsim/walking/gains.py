@@ -45,6 +45,6 @@ def walk_parameters(gains: dict[str, float] | None = None) -> ModelParameters:
 
 
 def default_walk_parameters(foot: str = "paper") -> ModelParameters:
-    """The default walk: ModelParameters() for the paper foot; with the toes foot, its own
-    tuned gains."""
+    """The default walk: ModelParameters() for the paper foot; with another foot, its own
+    tuned gains (control/tuned.py)."""
     return ModelParameters() if foot == "paper" else walk_parameters(tuned_gains(foot))
