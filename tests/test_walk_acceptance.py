@@ -123,6 +123,58 @@ def test_the_toes_foot_walks_the_scaled_bodies(height, mass):
     assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
 
 
+@pytest.fixture(scope="module")
+def heelpad_walk():
+    walk = gaitsim.Walk(foot="heelpad")
+    return walk, *_walk(walk)
+
+
+def test_the_heelpad_foot_walks_20_s(heelpad_walk):
+    """The heelpad foot (docs/model.md), with its own gains, walks the default pattern 20 s
+    without support as the default walk must."""
+    _, result, s = heelpad_walk
+    assert result.status == "complete", result.message
+    assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
+    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+    assert s["stride_time_cv_after_two"] < 0.03 and np.all(result.supporting_wrench == 0.0)
+
+
+def test_the_heelpad_foot_is_closer_to_the_plates(heelpad_walk, grf_agreement):
+    """Against subject01's plates the softer heel takes the largest vertical difference from
+    the paper foot's 50 % to 33 % (guarded at 36 %, and 10 points under the paper foot's);
+    the RMSE (16 % BW) and r (0.88) stay the paper foot's."""
+    walk, result, _ = heelpad_walk
+    found = against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
+                           read_force_plates(DEFAULT_PLATES), walk.weight, 72.6 * GRAVITY, 2.5)
+    for foot, c in found.items():
+        paper = grf_agreement[foot]
+        assert c["stances_simulated"] >= 12, foot
+        assert c["max_difference_percent_of_max"] < 36.0, foot
+        assert (c["max_difference_percent_of_max"]
+                < paper["max_difference_percent_of_max"] - 10.0), foot
+        assert c["rmse_percent_bw"] < paper["rmse_percent_bw"] + 0.5, foot
+        assert c["pearson_r"] > 0.87, foot
+
+
+@pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
+@pytest.mark.parametrize("factor", [0.8, 1.2])
+def test_the_heelpad_foot_walks_with_contact_constants_20_percent_off(heelpad_walk, name,
+                                                                       factor):
+    walk = heelpad_walk[0]
+    contact = dataclasses.replace(walk.params.contact,
+                                  **{name: getattr(walk.params.contact, name) * factor})
+    result, s = _walk(walk.varied(dataclasses.replace(walk.params, contact=contact)))
+    assert result.status == "complete", result.message
+    assert abs(s["heading_drift_deg"]) < 10.0
+
+
+@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0)])
+def test_the_heelpad_foot_walks_the_scaled_bodies(height, mass):
+    result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="heelpad"))
+    assert result.status == "complete", result.message
+    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+
+
 @pytest.mark.parametrize("rate", [0.85, 1.15])
 def test_the_default_pattern_replayed_15_percent_slower_and_faster(rate):
     walk = gaitsim.Walk(pattern=gaitsim.default_pattern().replayed(rate))
