@@ -1,7 +1,7 @@
 """The default walk's feedback gains: what `gaitsim tune` found, read from the shipped
 data/tuned_walk.json, for the toes foot from data/tuned_walk_toes.json and for the heelpad foot
-from data/tuned_walk_heelpad.json (the files also say how they were found).  This file is where their values come from; BOUNDS are where the search
-may take them.
+from data/tuned_walk_heelpad.json (the files also say how they were found).  This file is where
+their values come from; BOUNDS are where the search may take them.
 
 The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
 z, pitch and roll are those of the default SupportingWrench.

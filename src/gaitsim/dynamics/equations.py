@@ -33,7 +33,8 @@ class Model:
     """A subject's multibody model and its symbolic pieces.
 
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
-    (n_q in all); outputs: what the output function stacks (layout.outputs).
+    (n_q in all); outputs: what the output function stacks (layout.outputs); padded: the
+    contact points under the heelpad foot's pad (none for the other feet).
     """
 
     def __init__(self, subject: Subject):
@@ -201,17 +202,17 @@ def padded_points(foot_model: str) -> tuple[int, ...]:
                  for side in (0, 1) for name in HEEL_POINTS)
 
 
-def point_law(b: dict, i: int, padded: tuple[int, ...]) -> list:
-    """The contact law's constants at point i: the pad's under a padded point."""
+def point_law(b: dict, padded: bool) -> list:
+    """The contact law's constants at a point: under the heel pad's ratios if padded."""
     law = ca.vertsplit(b["contact"])
-    return padded_law(law, ca.vertsplit(b["heel"])) if i in padded else law
+    return padded_law(law, ca.vertsplit(b["heel"])) if padded else law
 
 
 def contact_forces(pos, vel, b: dict, padded: tuple[int, ...] = ()):
     """The ground's force (3 x 10) on each contact point, from the split parameter vector b
     (padded: the points under a heel pad)."""
     return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],
-                                                      *point_law(b, i, padded))
+                                                      *point_law(b, i in padded))
                         for i in range(N_POINTS)])
 
 

@@ -63,7 +63,7 @@ def _newton_parts(model: Model, t, x, p):
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
     slopes = {}
     for padded in {i in model.padded for i in range(N_POINTS)}:
-        force = b["contact_on"] * point_force(d, v, *point_law(b, 0, (0,) if padded else ()))
+        force = b["contact_on"] * point_force(d, v, *point_law(b, padded))
         slopes[padded] = ca.Function("slopes_heel" if padded else "slopes", [d, v, p],
                                      [ca.jacobian(force, d), ca.jacobian(force, v)])
     toes = n - N_Q
