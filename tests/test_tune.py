@@ -23,6 +23,30 @@ def test_one_generation_from_the_shipped_gains(compiled):
     assert tuning.cost(z, worker) == pytest.approx(found["cost"], rel=1e-6)  # in this process
 
 
+@pytest.mark.acceptance
+def test_held_gains_keep_their_start_values(compiled):
+    """`--hold`: the search moves the other gains alone; the cost reported is the cost of
+    the gains returned."""
+    held = ("eta_z", "psi_z")
+    settings = tuning.TuneSettings(duration=0.3, generations=1, popsize=2, variations=(),
+                                   subjects=(), hold=held, sigma=1.0)
+    found = tuning.tune(None, settings, workers=1)
+    start = tuned_gains()
+    assert all(found["gains"][name] == start[name] for name in held)
+    assert all(found["gains"][name] != start[name] for name in TUNABLE if name not in held)
+    worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
+    z = np.array([np.log(found["gains"][n] / start[n]) for n in tuning.free(settings)])
+    assert tuning.cost(z, worker) == pytest.approx(found["cost"], rel=1e-6)
+
+
+@pytest.mark.parametrize("hold", ["eta_z,kappa", ",".join(list(TUNABLE)[1:])])
+def test_a_bad_hold_exits_2(tmp_path, capsys, hold):
+    from gaitsim.cli import main
+
+    assert main(["tune", "--hold", hold, "--out", str(tmp_path / "t.json")]) == 2
+    assert "tune.hold" in capsys.readouterr().err and not (tmp_path / "t.json").exists()
+
+
 def test_candidates_walk_every_pattern_given(trials, tmp_path, capsys):
     """`--patterns`: each candidate also walks those patterns on the subject's body; a file that
     is not a pattern exits 2 before any search."""

@@ -79,9 +79,15 @@ class TuneSettings:
     push_impulse: float = param(15.0, "N s", 0.0, 500.0, "each push of pushes")
     push_walk: float = param(8.0, "s", 1.0, 600.0, "each pushed walk (the push lands in its "
                              "fourth stride)")
+    hold: tuple = ()  # names of walking.TUNABLE held at their start values: the search moves
+    # the others
 
     def __post_init__(self):
         check(self, "tune.")
+        unknown = sorted(set(self.hold) - set(TUNABLE))
+        if unknown or len(set(TUNABLE) - set(self.hold)) < 2:  # CMA-ES: two dimensions or more
+            raise InputError(f"must name gains of {', '.join(TUNABLE)} and leave two or more "
+                             f"free; got {', '.join(self.hold)}", where="tune.hold")
         for direction, phase in self.pushes:
             if direction not in DIRECTIONS or not 0.0 <= phase < 1.0:
                 raise InputError(f"a push is a direction of {sorted(DIRECTIONS)} and a share "
@@ -89,10 +95,17 @@ class TuneSettings:
                                  where="tune.pushes")
 
 
-def _gains(z: np.ndarray, reference: dict[str, float]) -> dict[str, float]:
-    """Gains on a log scale about the reference, within TUNABLE's bounds."""
-    return {name: float(np.clip(reference[name] * np.exp(zi), *TUNABLE[name]))
-            for name, zi in zip(TUNABLE, z)}
+def free(settings: TuneSettings) -> list[str]:
+    """The gains the search moves: TUNABLE's, but those held."""
+    return [name for name in TUNABLE if name not in settings.hold]
+
+
+def _gains(z: np.ndarray, reference: dict[str, float], names: list[str]) -> dict[str, float]:
+    """Gains on a log scale about the reference, within TUNABLE's bounds: z moves names, the
+    others keep the reference's values."""
+    moved = dict(zip(names, z))
+    return {name: float(np.clip(reference[name] * np.exp(moved.get(name, 0.0)), *TUNABLE[name]))
+            for name in TUNABLE}
 
 
 def _subject(source) -> Subject:
@@ -164,8 +177,8 @@ def candidate_cost(task: dict) -> dict:
 def cost(z: np.ndarray, worker: dict) -> float:
     """One candidate's cost: the mean over the nominal walk, the contact variations and the
     scaled subjects (worker: what :func:`prepared` made)."""
-    params = walk_parameters(_gains(z, worker["reference"]))
     settings: TuneSettings = worker["settings"]
+    params = walk_parameters(_gains(z, worker["reference"], free(settings)))
     runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
         name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
     runs += [(tuple(body), params) for body in settings.subjects]
@@ -225,7 +238,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
     shipped = tuned_gains(subject.foot_model)  # the search goes on from the shipped result
     import cma  # noqa: PLC0415 (0.45 s to import, with scipy.stats: every command's start paid it)
 
-    es = cma.CMAEvolutionStrategy(np.zeros(len(TUNABLE)), settings.sigma,
+    es = cma.CMAEvolutionStrategy(np.zeros(len(free(settings))), settings.sigma,
                                   {"popsize": settings.popsize, "seed": settings.seed,
                                    "maxiter": settings.generations, "verbose": -9})
     history, status = [], "complete"
@@ -247,7 +260,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                 raise
             status = f"interrupted by {stop} after {len(history)} generations"
     best = es.result.xbest
-    return {"format": FORMAT, "status": status, "gains": _gains(best, shipped),
+    return {"format": FORMAT, "status": status, "gains": _gains(best, shipped, free(settings)),
             "cost": float(es.result.fbest), "history": history, "start": shipped,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": scheduler or workers, "weights": {"fall": FALL_WEIGHT,

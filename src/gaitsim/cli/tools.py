@@ -71,6 +71,8 @@ def add_parsers(sub) -> None:
                         "0.25, 0.5, 0.75): 8 s pushed by --push-impulse over 0.1 s")
     tuning.add_argument("--push-impulse", type=float, default=TuneSettings().push_impulse,
                         help="each push of --pushes [N s] (%(default)g)")
+    tuning.add_argument("--hold", help="gains held at their start values (the shipped ones), "
+                        "comma-separated, e.g. eta_z,psi_z: the search moves the others")
     tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tuning.set_defaults(func=tune_command)
 
@@ -113,6 +115,8 @@ def tune_command(args) -> int:
         scaled["replays"] = tuple(_replay_rate(r) for r in args.replays.split(","))
     if args.pushes:
         scaled["pushes"] = push_cells(args.pushes)
+    if args.hold:
+        scaled["hold"] = tuple(name.strip() for name in args.hold.split(","))
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
                             push_impulse=args.push_impulse, **scaled)
