@@ -15,8 +15,8 @@ from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import LAYOUT, Model, ModelParameters, compile_model, pack_parameters
 from gaitsim.dynamics.build import cache_key
-from gaitsim.walking import tuned_gains
 from gaitsim.simulate import simulate
+from gaitsim.walking import tuned_gains
 from gaitsim.walking.scenarios import HeldPose, stand
 from mujoco_forces import Engine
 
@@ -42,7 +42,7 @@ def _states(n: int) -> np.ndarray:
 
 
 def _law(d, v, c: ContactParameters) -> np.ndarray:
-    return np.array(point_force(d, v, c.k, c.cmax, c.h, c.mu, c.lambda_, c.eps)).ravel()
+    return np.array(point_force(d, v, *c.as_list())).ravel()
 
 
 def test_the_heel_points_are_the_pads_and_the_others_the_laws():

@@ -20,6 +20,7 @@ from gaitsim.body.skeleton import COORDINATES, N_Q
 from gaitsim.body.subject import load_subject, scale_subject, with_foot
 from gaitsim.dynamics import Model
 from gaitsim.export.mujoco import mjcf_text
+from mujoco_forces import Engine
 
 N_STATES = 25
 # Realistic generalized-force magnitudes: root forces [N], root torques [N m], joint torques [N m].
@@ -49,9 +50,8 @@ class Pair:
         self.mass_matrix = ca.Function("M", [q], [rb.massMatrix(q).to_mx()])
         contact = rb.markers(q)[:len(marker_names())]  # the landmarks after them are not sites
         self.markers = ca.Function("mk", [q], [ca.horzcat(*[m.to_mx() for m in contact])])
-        self.mj = mujoco.MjModel.from_xml_string(mjcf_text(subject))
-        self.data = mujoco.MjData(self.mj)
-        self.order = [self.mj.joint(n).qposadr[0] for n in model.coordinates]  # q[i] at qpos
+        engine = Engine(subject, model.coordinates, model.marker_names)
+        self.mj, self.data, self.order = engine.mj, engine.data, engine.order  # q[i] at qpos
 
     def mujoco_forward(self, q, qdot=None, tau=None):
         """mj_forward at (q, qdot) [m, rad, m/s, rad/s] under tau [N, N m]; returns MjData."""

@@ -109,7 +109,8 @@ def command(args) -> int:
 
 def sweep_command(args) -> int:
     axes = [parse_axis(text) for text in args.vary]
-    select(",".join(name for name, _ in axes), options.subject(args).foot_model)  # this foot's
+    select(",".join(name for name, _ in axes), options.subject(args).foot_model)  # refuses
+    # another foot's parameters
     walk, out = _checked(args), Path(args.out)
     todo = grid_tasks(walk, axes, options.duration(args.duration))
     runs, ran = _swept(args, "grid", todo, GRID)

@@ -208,7 +208,7 @@ def point_law(b: dict, padded: bool) -> list:
     return padded_law(law, ca.vertsplit(b["heel"])) if padded else law
 
 
-def contact_forces(pos, vel, b: dict, padded: tuple[int, ...] = ()):
+def contact_forces(pos, vel, b: dict, padded: tuple[int, ...]):
     """The ground's force (3 x 10) on each contact point, from the split parameter vector b
     (padded: the points under a heel pad)."""
     return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],

@@ -61,8 +61,8 @@ def _newton_parts(model: Model, t, x, p):
     b = LAYOUT.split(p)
     pos, vel, jac, _ = model.contact_kinematics(q, qdot)
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
-    slopes = {}
-    for padded in {i in model.padded for i in range(N_POINTS)}:
+    slopes = {}  # by whether the point is under the heel pad
+    for padded in (False, True):
         force = b["contact_on"] * point_force(d, v, *point_law(b, padded))
         slopes[padded] = ca.Function("slopes_heel" if padded else "slopes", [d, v, p],
                                      [ca.jacobian(force, d), ca.jacobian(force, v)])
