@@ -12,7 +12,6 @@ from gaitsim.control.support import SupportingWrench
 from gaitsim.patterns import default_pattern
 from gaitsim.patterns.symmetry import half_stride_later
 from gaitsim.dynamics import ModelParameters
-from gaitsim.simulate import simulate
 import gaitsim
 from gaitsim.walking import fit_to_subject
 

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import cumulative_simpson
 
 from gaitsim.analysis.energy import StrideWork, energy_summary, joint_power
-from gaitsim.body.skeleton import N_Q, REVOLUTE_NAMES, index
+from gaitsim.body.skeleton import N_Q, REVOLUTE_NAMES
 from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import IntegratorSettings, simulate

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from gaitsim.body.skeleton import COORDINATES
-from gaitsim.common.errors import InputError
 from gaitsim.patterns import DEFAULT_PATTERN
 from gaitsim.cli.fit import add_parser, run
 from gaitsim.patterns.events import events_from_forces, events_from_kinematics

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitsim import tune as tuning
-from gaitsim.walking import TUNABLE, tuned_gains
+from gaitsim.walking import TUNABLE, tuned_gains, walk_parameters
 
 
 @pytest.mark.acceptance
@@ -108,3 +108,46 @@ def test_tune_bad_pushes_exit_2(tmp_path, capsys, value):
     out = tmp_path / "t.json"
     assert main(["tune", "--pushes", value, "--out", str(out)]) == 2
     assert "push" in capsys.readouterr().err and not out.exists()
+
+
+@pytest.mark.acceptance
+def test_the_search_starts_from_the_gains_given(compiled):
+    """`--gains`: the search starts from a file's gains, holds its values and reports them as
+    the start, with the foot it searched on."""
+    start = {**tuned_gains(), "delta_y": 0.4, "eta_z": 3000.0}
+    settings = tuning.TuneSettings(duration=0.3, generations=1, popsize=2, variations=(),
+                                   subjects=(), hold=("eta_z", "psi_z"),
+                                   start=tuple(start.items()))
+    found = tuning.tune(None, settings, workers=1)
+    assert found["start"] == start and found["foot"] == "paper"
+    assert found["gains"]["eta_z"] == 3000.0 and found["gains"]["psi_z"] == start["psi_z"]
+    worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
+    z = np.array([np.log(found["gains"][n] / start[n]) for n in tuning.free(settings)])
+    assert tuning.cost(z, worker) == pytest.approx(found["cost"], rel=1e-6)
+
+
+def test_a_start_must_give_every_gain():
+    from gaitsim.common.errors import InputError
+
+    with pytest.raises(InputError, match="tune.start"):
+        tuning.TuneSettings(start=(("delta", 1.0),))
+
+
+@pytest.mark.acceptance
+def test_the_drift_weight_adds_the_walks_lateral_drift(compiled):
+    """`--drift-weight W`: a walk's cost grows by W times its lateral drift
+    (tune.lateral_drift), the walk being the same."""
+    from gaitsim.simulate import IntegratorSettings
+
+    costs = {}
+    for weight in (0.0, 100.0):
+        settings = tuning.TuneSettings(duration=0.5, variations=(), subjects=(),
+                                       drift_weight=weight)
+        worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
+        costs[weight] = tuning.cost(np.zeros(len(TUNABLE)), worker)
+    (nominal,) = [walk for (body, _), walk in worker["starts"].items() if body is None]
+    walk = nominal.varied(walk_parameters(worker["reference"]))
+    result = walk.run(0.5, IntegratorSettings(rtol=settings.rtol, atol=settings.rtol))
+    drift = tuning.lateral_drift(result, walk.pattern.period)
+    assert drift > 0.0
+    assert costs[100.0] - costs[0.0] == pytest.approx(100.0 * drift, rel=1e-9)

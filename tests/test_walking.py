@@ -15,7 +15,6 @@ from gaitsim.control.driving import DrivingTorques, driving_torque
 from gaitsim.control.phases import support_weight
 from gaitsim.control.stabilisers import Stabilisers, target_offsets
 from gaitsim.control.support import ForceGains, SupportingWrench, TorqueGains
-from gaitsim.patterns import default_pattern
 from gaitsim.walking.scenarios import stand
 from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import simulate

@@ -17,6 +17,7 @@ from multiprocessing import get_context
 
 from gaitsim.common.parameters import check, param
 from gaitsim.control.push import DIRECTIONS, stride_push
+from gaitsim.dynamics import ModelParameters
 from gaitsim.walk import Walk
 
 
@@ -39,9 +40,9 @@ class RobustnessSettings:
         check(self, "robustness.")
 
 
-def _setup(subject, height, mass) -> None:
+def _setup(subject, height, mass, params) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent's to handle
-    walk = Walk(subject, height=height, mass=mass)
+    walk = Walk(subject, params=params, height=height, mass=mass)
     walk.compiled, walk.x0  # noqa: B018 (load the library and fit the pattern once)
     _worker["walk"] = walk
 
@@ -76,13 +77,15 @@ def cell(task) -> dict:
 
 
 def robustness(subject=None, height=None, mass=None, settings=RobustnessSettings(),
-               workers: int | None = None, log=sys.stderr) -> dict:
-    """Every cell of directions x phases, in parallel; progress on ``log``."""
+               workers: int | None = None, log=sys.stderr,
+               params: ModelParameters | None = None) -> dict:
+    """Every cell of directions x phases, in parallel, of the walk of subject scaled to height
+    and mass with params (None: its foot's default walk); progress on ``log``."""
     Walk(subject, height=height, mass=mass).compiled  # noqa: B018 (build the cache first)
     tasks = [(d, p, settings) for d in settings.directions for p in settings.phases]
     workers = workers or os.cpu_count() or 1
     cells, start = [], time.perf_counter()
-    with get_context("spawn").Pool(workers, _setup, (subject, height, mass)) as pool:
+    with get_context("spawn").Pool(workers, _setup, (subject, height, mass, params)) as pool:
         for done in pool.imap(cell, tasks):
             cells.append(done)
             print(f"{len(cells)}/{len(tasks)} {done['direction']} at {100 * done['phase']:.0f} "

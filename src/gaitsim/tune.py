@@ -6,7 +6,8 @@ subjects (its parameters scaled to each body), and where asked on other gait pat
 its own body), with every pattern replayed faster and slower, and pushed; candidates of a
 generation run in parallel, one process per core.  The cost adds, in this order of weight:
 how early the walk fell, the external supporting effort (RMS per body weight), and the trunk's
-deviation from its pattern; with a grf_weight, also the nominal walk's ground reaction forces
+deviation from its pattern; with a drift_weight, the trunk's lateral distance from its pattern's
+path at the end of each walk; with a grf_weight, also the nominal walk's ground reaction forces
 against subject01's plates (vertical and fore-aft RMSE in body weights), on the stances of the
 plates that start before TUNE_PLATES_UNTIL only, so that `gaitsim validate --plates-from` can
 judge the walk on the others.  Gains are searched on a log scale within the bounds of
@@ -39,9 +40,9 @@ from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.simulate import IntegratorSettings
 from gaitsim.sweep import Sweep
 from gaitsim.walk import Walk
+from gaitsim.control.tuned import FORMAT
 from gaitsim.walking import TUNABLE, tuned_gains, walk_parameters
 
-FORMAT = "gaitsim-tuned-gains/1"
 FALL_WEIGHT = 100.0     # cost of falling at once (scaled by the part of the walk lost)
 EFFORT_WEIGHT = 10.0    # per body weight of RMS external supporting force
 DEVIATION_WEIGHT = 10.0  # per m of RMS trunk position error (and per rad of yaw error)
@@ -69,6 +70,10 @@ class TuneSettings:
     grf_weight: float = param(0.0, "1", 0.0, 1000.0, "weight of the nominal walk's GRF error "
                               "against subject01's plates (vertical and fore-aft RMSE, in body "
                               "weights); 0: not counted")
+    drift_weight: float = param(0.0, "1/m", 0.0, 1000.0, "cost per metre of the trunk's "
+                                "lateral distance from its pattern's path, averaged over each "
+                                "walk's last stride (the walk's lateral drift); 0: not counted "
+                                "beyond the deviation")
     patterns: tuple = ()  # gait pattern JSON files the subject also walks (nominal contact), so
     # that the gains are not one pattern's; "FILE@HEIGHTxMASS" walks it on that scaled body
     replays: tuple = ()  # rates (0.5-2) at which every pattern walked, the subject's own and
@@ -81,6 +86,8 @@ class TuneSettings:
                              "fourth stride)")
     hold: tuple = ()  # names of walking.TUNABLE held at their start values: the search moves
     # the others
+    start: tuple = ()  # (name, value) of every gain of walking.TUNABLE that the search starts
+    # from (control.tuned.read_gains of an earlier tuning); (): the foot's shipped gains
 
     def __post_init__(self):
         check(self, "tune.")
@@ -88,6 +95,8 @@ class TuneSettings:
         if unknown or len(set(TUNABLE) - set(self.hold)) < 2:  # CMA-ES: two dimensions or more
             raise InputError(f"must name gains of {', '.join(TUNABLE)} and leave two or more "
                              f"free; got {', '.join(self.hold)}", where="tune.hold")
+        if self.start and {name for name, _ in self.start} != set(TUNABLE):
+            raise InputError(f"must give each of {', '.join(TUNABLE)}", where="tune.start")
         for direction, phase in self.pushes:
             if direction not in DIRECTIONS or not 0.0 <= phase < 1.0:
                 raise InputError(f"a push is a direction of {sorted(DIRECTIONS)} and a share "
@@ -106,6 +115,11 @@ def _gains(z: np.ndarray, reference: dict[str, float], names: list[str]) -> dict
     moved = dict(zip(names, z))
     return {name: float(np.clip(reference[name] * np.exp(moved.get(name, 0.0)), *TUNABLE[name]))
             for name in TUNABLE}
+
+
+def start_gains(subject: Subject, settings: TuneSettings) -> dict[str, float]:
+    """Where the search starts: settings.start, or the subject's foot's shipped gains."""
+    return dict(settings.start) if settings.start else tuned_gains(subject.foot_model)
 
 
 def _subject(source) -> Subject:
@@ -165,7 +179,7 @@ def prepared(key: str) -> dict:
                 start.compiled, start.x0  # noqa: B018 (load and fit once)
                 starts[body, k] = start
     return {"starts": starts, "settings": settings,
-            "reference": tuned_gains(subject.foot_model),
+            "reference": start_gains(subject, settings),
             "plates": read_force_plates(DEFAULT_PLATES)}
 
 
@@ -207,9 +221,18 @@ def _walk_cost(worker: dict, body, params, grf: bool = False, push=None) -> floa
     deviation = np.sqrt(np.mean(error[:, :3] ** 2)) + np.sqrt(np.mean(error[:, 3] ** 2))
     failed = 1.0 if result.status == "failed" else 0.0
     cost = FALL_WEIGHT * (lost + failed) + EFFORT_WEIGHT * effort + DEVIATION_WEIGHT * deviation
+    if s.drift_weight > 0:
+        cost += s.drift_weight * lateral_drift(result, walk.pattern.period)
     if grf and s.grf_weight > 0:
         cost += s.grf_weight * grf_error(result, walk.weight, worker["plates"])
     return float(cost)
+
+
+def lateral_drift(result, period: float) -> float:
+    """The trunk's lateral distance from its pattern's path [m], averaged over the last stride
+    walked (a whole walk's mean where it was shorter)."""
+    error = result.targets[:, 1] - result.q[:, 1]
+    return float(abs(np.mean(error[result.t >= result.t[-1] - period])))
 
 
 def grf_error(result, weight: float, plates) -> float:
@@ -235,7 +258,7 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
     for walk in _walks(subject, settings).values():
         walk.compiled  # noqa: B018 (build the caches once, before the workers)
     workers = workers or os.cpu_count() or 1
-    shipped = tuned_gains(subject.foot_model)  # the search goes on from the shipped result
+    origin = start_gains(subject, settings)  # the search goes on from an earlier result
     import cma  # noqa: PLC0415 (0.45 s to import, with scipy.stats: every command's start paid it)
 
     es = cma.CMAEvolutionStrategy(np.zeros(len(free(settings))), settings.sigma,
@@ -260,13 +283,15 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
                 raise
             status = f"interrupted by {stop} after {len(history)} generations"
     best = es.result.xbest
-    return {"format": FORMAT, "status": status, "gains": _gains(best, shipped, free(settings)),
-            "cost": float(es.result.fbest), "history": history, "start": shipped,
+    return {"format": FORMAT, "foot": subject.foot_model, "status": status,
+            "gains": _gains(best, origin, free(settings)), "cost": float(es.result.fbest),
+            "history": history, "start": origin,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
                        "workers": scheduler or workers, "weights": {"fall": FALL_WEIGHT,
                                                        "effort": EFFORT_WEIGHT,
                                                        "deviation": DEVIATION_WEIGHT,
-                                                       "grf": settings.grf_weight},
+                                                       "grf": settings.grf_weight,
+                                                       "drift": settings.drift_weight},
                        "grf_stances_before_s": TUNE_PLATES_UNTIL}}
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 from gaitsim.body.subject import BOUNDS, Subject, load_subject, scale_subject, with_foot
@@ -10,7 +11,10 @@ from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_folder, listed
 from gaitsim.control.push import Push
+from gaitsim.control.tuned import read_gains
+from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import IntegratorSettings
+from gaitsim.walking import walk_parameters
 
 EXIT_FAILED = 1  # a run that failed or fell; nothing sound to validate
 # Fields the library checks that an option of the same name sets: its errors name the option.
@@ -38,6 +42,30 @@ def add_foot(command) -> None:
                          "rigid body, the paper's five points), toes (a toe segment on a "
                          "passive MTP joint) or heelpad (the paper's foot with a softer heel) "
                          f"(default: {DEFAULT_FOOT})")
+
+
+def add_gains(command) -> None:
+    command.add_argument("--gains", metavar="FILE", help="the stabiliser and virtual-support "
+                         "gains of a tuned-gains file that `gaitsim tune` wrote (default: the "
+                         "foot's shipped gains)")
+
+
+def gains(args, subject: Subject) -> dict[str, float] | None:
+    """--gains: the gains of a tuned-gains file, or None.  A file tuned for another foot model
+    is taken, with a warning."""
+    if not args.gains:
+        return None
+    values, foot = read_gains(args.gains)
+    if foot is not None and foot != subject.foot_model:
+        print(f"gaitsim: warning: {args.gains} was tuned for the {foot} foot, used on the "
+              f"{subject.foot_model} foot", file=sys.stderr)
+    return values
+
+
+def params(args, subject: Subject) -> ModelParameters | None:
+    """The walk's parameters with --gains, or None (the foot's default walk)."""
+    values = gains(args, subject)
+    return None if values is None else walk_parameters(values)
 
 
 def add_integrator(command) -> None:

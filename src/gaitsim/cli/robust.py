@@ -22,6 +22,7 @@ def add_parser(sub) -> None:
                        "and phase of the stride (bisection, in parallel)")
     r.add_argument("--subject", help="subject TOML (default: the average male)")
     options.add_body(r)
+    options.add_gains(r)
     d = RobustnessSettings()
     r.add_argument("--duration", type=float, default=d.duration,
                    help=f"each walk [s]; surviving is completing it ({d.duration:g})")
@@ -57,8 +58,11 @@ def command(args) -> int:
                                   max_impulse=args.max_impulse, bisections=args.bisections,
                                   directions=directions, phases=phases)
     subject = options.subject(args)  # the body's options checked before the work
+    params = options.params(args, subject)
     out = check_folder(Path(args.out), "--out")
-    found = robustness(subject, None, None, settings, args.workers)
+    found = robustness(subject, None, None, settings, args.workers, params=params)
+    if args.gains:
+        found["gains_file"] = str(args.gains)
     claim_folder(out, FILES, "--out")
     write_text(out / FILES[0], json.dumps(found, indent=1, sort_keys=True) + "\n")
     write_png(figure(found), out / FILES[1])

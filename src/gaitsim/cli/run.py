@@ -47,6 +47,7 @@ def add_parsers(sub) -> None:
                       "without the trunk sway correction that centres the needed COP")
     walk.add_argument("--replay", type=float, metavar="RATE", help="play the pattern RATE "
                       "times as fast (1.15: 15 %% faster, the same strides in less time)")
+    options.add_gains(walk)
     options.add_integrator(walk)
     walk.set_defaults(func=walk_command)
 
@@ -69,8 +70,9 @@ def walk_command(args) -> int:
     pattern = _pattern(args)
     if args.replay is not None:
         pattern = load_pattern(pattern).replayed(args.replay)
-    walk = Walk(_subject(args, pattern), pattern, support=options.support(args.support),
-                balance=not args.no_balance)
+    subject = _subject(args, pattern)
+    walk = Walk(subject, pattern, options.params(args, subject),
+                support=options.support(args.support), balance=not args.no_balance)
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
     status = report("walk", run, folder)

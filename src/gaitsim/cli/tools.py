@@ -71,8 +71,16 @@ def add_parsers(sub) -> None:
                         "0.25, 0.5, 0.75): 8 s pushed by --push-impulse over 0.1 s")
     tuning.add_argument("--push-impulse", type=float, default=TuneSettings().push_impulse,
                         help="each push of --pushes [N s] (%(default)g)")
-    tuning.add_argument("--hold", help="gains held at their start values (the shipped ones), "
-                        "comma-separated, e.g. eta_z,psi_z: the search moves the others")
+    tuning.add_argument("--hold", help="gains held at their start values (the shipped ones, or "
+                        "--gains'), comma-separated, e.g. eta_z,psi_z: the search moves the "
+                        "others")
+    tuning.add_argument("--gains", metavar="FILE", help="a tuned-gains file of an earlier "
+                        "`gaitsim tune` to start the search from (default: the foot's shipped "
+                        "gains)")
+    tuning.add_argument("--drift-weight", type=float, default=TuneSettings().drift_weight,
+                        help="cost per metre of each walk's lateral drift (the trunk's lateral "
+                        "distance from its pattern's path over the last stride), beyond its "
+                        "share of the deviation (%(default)g: none)")
     tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     tuning.set_defaults(func=tune_command)
 
@@ -117,13 +125,16 @@ def tune_command(args) -> int:
         scaled["pushes"] = push_cells(args.pushes)
     if args.hold:
         scaled["hold"] = tuple(name.strip() for name in args.hold.split(","))
+    subject = with_foot(load_subject(args.subject), args.foot)
+    if args.gains:
+        scaled["start"] = tuple(options.gains(args, subject).items())
     settings = TuneSettings(duration=args.duration, generations=args.generations,
                             popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
-                            push_impulse=args.push_impulse, **scaled)
+                            drift_weight=args.drift_weight, push_impulse=args.push_impulse,
+                            **scaled)
     options.workers(args.workers)
     check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
-    found = tune(with_foot(load_subject(args.subject), args.foot), settings,
-                 args.workers, scheduler=args.scheduler)
+    found = tune(subject, settings, args.workers, scheduler=args.scheduler)
     write(found, args.out)
     print(f"best cost {found['cost']:.3f}: " + ", ".join(
         f"{k} {v:.4g}" for k, v in found["gains"].items()))

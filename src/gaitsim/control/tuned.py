@@ -10,7 +10,11 @@ z, pitch and roll are those of the default SupportingWrench.
 from __future__ import annotations
 
 import json
+import math
 from importlib import resources
+from pathlib import Path
+
+from gaitsim.common.errors import InputError
 
 BOUNDS = {
     "delta": (0.1, 20.0),                        # yaw, the paper's delta [rad/rad]
@@ -23,6 +27,7 @@ BOUNDS = {
     "delta_swing": (0.05, 2.0),                         # swing leg in the world [rad/rad]
 }
 STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll", "delta_swing")
+FORMAT = "gaitsim-tuned-gains/1"  # what `gaitsim tune` writes
 FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
          "heelpad": "tuned_walk_heelpad.json"}  # per foot model
 
@@ -38,3 +43,30 @@ def _read(name: str) -> dict[str, float]:
 
 FOOT_GAINS = {foot: _read(name) for foot, name in FILES.items()}
 GAINS = FOOT_GAINS["paper"]  # the defaults of Stabilisers and SupportingWrench
+
+
+def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
+    """A tuned-gains file of `gaitsim tune`: every gain of BOUNDS, a finite number within its
+    bounds, and the foot model it was tuned for (None if the file does not say)."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError) as err:
+        raise InputError(f"cannot be read as a tuned-gains JSON file: {err}", file=path) from None
+    if not (isinstance(doc, dict) and str(doc.get("format", "")).startswith(FORMAT)):
+        raise InputError(f"is not a tuned-gains file (format {FORMAT!r}, as `gaitsim tune` "
+                         "writes)", file=path, where="format")
+    gains = doc.get("gains")
+    if not isinstance(gains, dict) or set(gains) != set(BOUNDS):
+        names = sorted(gains) if isinstance(gains, dict) else []
+        raise InputError(f"must give each of {', '.join(BOUNDS)}; missing "
+                         f"{sorted(set(BOUNDS) - set(names))}, unknown "
+                         f"{sorted(set(names) - set(BOUNDS))}", file=path, where="gains")
+    for name, value in gains.items():
+        low, high = BOUNDS[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                math.isfinite(value) and low <= value <= high):
+            raise InputError(f"must be a number from {low:g} to {high:g}, got {value!r}",
+                             file=path, where=f"gains.{name}")
+    foot = doc.get("foot")
+    return {name: float(gains[name]) for name in BOUNDS}, foot if isinstance(foot, str) else None
