@@ -1,7 +1,8 @@
 """The default walk's feedback gains: what `gaitsim tune` found, read from the shipped
 data/tuned_walk.json, for the toes foot from data/tuned_walk_toes.json and for the heelpad foot
 from data/tuned_walk_heelpad.json (the files also say how they were found).  This file is where
-their values come from; BOUNDS are where the search may take them.
+their values come from; BOUNDS are where the search may take them.  read_gains reads these files
+and the files an earlier `gaitsim tune` wrote, for --gains.
 
 The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
 z, pitch and roll are those of the default SupportingWrench.
@@ -32,23 +33,10 @@ FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
          "heelpad": "tuned_walk_heelpad.json"}  # per foot model
 
 
-def _read(name: str) -> dict[str, float]:
-    path = resources.files("gaitsim") / "data" / name
-    gains = {k: float(v) for k, v in json.loads(path.read_text("utf-8"))["gains"].items()
-             if k in BOUNDS}
-    if set(gains) != set(BOUNDS):
-        raise RuntimeError(f"{path} lacks the gains {sorted(set(BOUNDS) - set(gains))}")
-    return gains
-
-
-FOOT_GAINS = {foot: _read(name) for foot, name in FILES.items()}
-GAINS = FOOT_GAINS["paper"]  # the defaults of Stabilisers and SupportingWrench
-
-
 def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
     """A tuned-gains file of `gaitsim tune`: every gain of BOUNDS, a finite number within its
     bounds, and the foot model it was tuned for (None if the file does not say)."""
-    path = Path(path)
+    path = path if hasattr(path, "read_text") else Path(path)  # a package resource, or a path
     try:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, ValueError, RecursionError) as err:
@@ -70,3 +58,8 @@ def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
                              file=path, where=f"gains.{name}")
     foot = doc.get("foot")
     return {name: float(gains[name]) for name in BOUNDS}, foot if isinstance(foot, str) else None
+
+
+FOOT_GAINS = {foot: read_gains(resources.files("gaitsim") / "data" / name)[0]
+              for foot, name in FILES.items()}
+GAINS = FOOT_GAINS["paper"]  # the defaults of Stabilisers and SupportingWrench
