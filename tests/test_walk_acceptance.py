@@ -13,6 +13,7 @@ import pytest
 import gaitsim
 from gaitsim.analysis.validation import DEFAULT_PLATES, against_plates
 from gaitsim.common.physics import GRAVITY
+from gaitsim.control.push import stride_push
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.trial import fit_trial
 
@@ -141,8 +142,8 @@ def test_the_heelpad_foot_walks_20_s(heelpad_walk):
 
 def test_the_heelpad_foot_is_closer_to_the_plates(heelpad_walk, grf_agreement):
     """Against subject01's plates the softer heel takes the largest vertical difference from
-    the paper foot's 50 % to 33 % (guarded at 36 %, and 10 points under the paper foot's);
-    the RMSE (16 % BW) and r (0.88) stay the paper foot's."""
+    the paper foot's 50 % to 32 % (guarded at 36 %, and 10 points under the paper foot's);
+    the RMSE (16 % BW) and r (0.89) stay the paper foot's."""
     walk, result, _ = heelpad_walk
     found = against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
                            read_force_plates(DEFAULT_PLATES), walk.weight, 72.6 * GRAVITY, 2.5)
@@ -168,11 +169,24 @@ def test_the_heelpad_foot_walks_with_contact_constants_20_percent_off(heelpad_wa
     assert abs(s["heading_drift_deg"]) < 10.0
 
 
-@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0)])
+@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0), (1.45, 40.0)])
 def test_the_heelpad_foot_walks_the_scaled_bodies(height, mass):
     result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="heelpad"))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+
+
+@pytest.mark.parametrize("direction, phase", [
+    (d, p) for d in ("forward", "backward") for p in (0.0, 0.25, 0.5, 0.75)]
+    + [(d, p) for d in ("left", "right") for p in (0.25, 0.75)])
+def test_the_heelpad_foot_survives_pushes_of_15_n_s(heelpad_walk, direction, phase):
+    """Issue 14's pushes (150 N for 0.1 s) in the 12 of its 16 cells that the heelpad foot's
+    gains survive (docs/walking.md); the paper foot falls after backward ones at heel strike.
+    The sideways pushes at heel strike (0 and 50 %) are still lost."""
+    walk = heelpad_walk[0]
+    push = stride_push(walk.pattern.period, 15.0, direction, phase, 0.1)
+    result = walk.run(8.0, pushes=(push,))
+    assert result.status == "complete", result.message
 
 
 @pytest.mark.parametrize("rate", [0.85, 1.15])
