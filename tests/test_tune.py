@@ -146,7 +146,7 @@ def test_the_drift_weight_adds_the_walks_lateral_drift(compiled):
         worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
         costs[weight] = tuning.cost(np.zeros(len(TUNABLE)), worker)
     (nominal,) = [walk for (body, _), walk in worker["starts"].items() if body is None]
-    walk = nominal.varied(walk_parameters(worker["reference"]))
+    walk = nominal.varied(walk_parameters(worker["reference"], worker["foot"]))
     result = walk.run(0.5, IntegratorSettings(rtol=settings.rtol, atol=settings.rtol))
     drift = tuning.lateral_drift(result, walk.pattern.period)
     assert drift > 0.0

@@ -142,7 +142,7 @@ def test_the_heelpad_foot_walks_20_s(heelpad_walk):
 
 def test_the_heelpad_foot_is_closer_to_the_plates(heelpad_walk, grf_agreement):
     """Against subject01's plates the softer heel takes the largest vertical difference from
-    the paper foot's 50 % to 32 % (guarded at 36 %, and 10 points under the paper foot's);
+    the paper foot's 50 % to 30 % (guarded at 36 %, and 10 points under the paper foot's);
     the RMSE (16 % BW) and r (0.89) stay the paper foot's."""
     walk, result, _ = heelpad_walk
     found = against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},

@@ -168,7 +168,7 @@ def prepared(key: str) -> dict:
     subject = subject_from_dict(spec["subject"])
     settings = TuneSettings(**{k: tuple(tuple(x) if isinstance(x, list) else x for x in v)
                                if isinstance(v, list) else v for k, v in spec["settings"].items()})
-    nominal = walk_parameters()
+    nominal = walk_parameters(foot=subject.foot_model)
     ks = {nominal.contact.k * f for name, f in settings.variations if name == "k"}
     starts = {}
     with contextlib.redirect_stderr(io.StringIO()):
@@ -178,7 +178,7 @@ def prepared(key: str) -> dict:
                 start = walk.varied(replace(nominal, contact=replace(nominal.contact, k=k)))
                 start.compiled, start.x0  # noqa: B018 (load and fit once)
                 starts[body, k] = start
-    return {"starts": starts, "settings": settings,
+    return {"starts": starts, "settings": settings, "foot": subject.foot_model,
             "reference": start_gains(subject, settings),
             "plates": read_force_plates(DEFAULT_PLATES)}
 
@@ -192,7 +192,7 @@ def cost(z: np.ndarray, worker: dict) -> float:
     """One candidate's cost: the mean over the nominal walk, the contact variations and the
     scaled subjects (worker: what :func:`prepared` made)."""
     settings: TuneSettings = worker["settings"]
-    params = walk_parameters(_gains(z, worker["reference"], free(settings)))
+    params = walk_parameters(_gains(z, worker["reference"], free(settings)), worker["foot"])
     runs = [(None, params)] + [(None, replace(params, contact=replace(params.contact, **{
         name: getattr(params.contact, name) * factor}))) for name, factor in settings.variations]
     runs += [(tuple(body), params) for body in settings.subjects]

@@ -65,7 +65,7 @@ def gains(args, subject: Subject) -> dict[str, float] | None:
 def params(args, subject: Subject) -> ModelParameters | None:
     """The walk's parameters with --gains, or None (the foot's default walk)."""
     values = gains(args, subject)
-    return None if values is None else walk_parameters(values)
+    return None if values is None else walk_parameters(values, subject.foot_model)
 
 
 def add_integrator(command) -> None:

@@ -61,10 +61,14 @@ class SupportingWrench:
     default walk's (none from outside), :meth:`paper` all six from outside (the paper's)."""
 
     components: dict[str, ForceGains | TorqueGains] = field(default_factory=_default_components)
+    lever: float = param(0.0, "1", 0.0, 1.0, "how the legs share the virtual components in double "
+                         "support: 0 by their support weights, 1 by the lever rule on where the "
+                         "trunk stands between the feet (control/virtual.py)")
 
     def __post_init__(self):
         if set(self.components) != set(COMPONENTS):
             raise InputError(f"needs exactly the components {COMPONENTS}", where="support")
+        check(self, "support.")
 
     @classmethod
     def paper(cls) -> "SupportingWrench":
@@ -85,8 +89,9 @@ class SupportingWrench:
             if n not in COMPONENTS:
                 raise InputError(f"unknown component {n!r} (expected {', '.join(COMPONENTS)} "
                                  "or none)", where="support")
-        return SupportingWrench({c: replace(g, on=c in chosen, virtual=g.virtual and c not in
-                                            chosen) for c, g in self.components.items()})
+        return replace(self, components={c: replace(g, on=c in chosen, virtual=g.virtual and c
+                                                    not in chosen)
+                                         for c, g in self.components.items()})
 
     def psi(self) -> list[float]:
         return [self.components[c].psi for c in COMPONENTS]

@@ -5,7 +5,9 @@ their values come from; BOUNDS are where the search may take them.  read_gains r
 and the files an earlier `gaitsim tune` wrote, for --gains.
 
 The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
-z, pitch and roll are those of the default SupportingWrench.
+z, pitch and roll are those of the default SupportingWrench.  LEVER is how each foot's default
+walk shares the virtual support between the legs (SupportingWrench.lever): the heelpad foot by
+the lever rule, which takes its largest vertical GRF difference from 32 to 30 % (docs/walking.md).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ STABILISER_GAINS = ("delta", "delta_y", "delta_vy", "delta_ankle_y", "delta_roll
 FORMAT = "gaitsim-tuned-gains/1"  # what `gaitsim tune` writes
 FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
          "heelpad": "tuned_walk_heelpad.json"}  # per foot model
+LEVER = {"paper": 0.0, "toes": 0.0, "heelpad": 1.0}  # SupportingWrench.lever, per foot model
 
 
 def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:

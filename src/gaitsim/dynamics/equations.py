@@ -24,7 +24,7 @@ from gaitsim.control.phases import support_weight
 from gaitsim.control.stabilisers import target_offsets
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.toes import mtp_torque
-from gaitsim.control.virtual import cartesian_moment, leg_shares
+from gaitsim.control.virtual import cartesian_moment, leg_shares, lever_position
 from gaitsim.dynamics.layout import FEET, LAYOUT, N_HARMONICS_MAX, N_LANDMARKS, outputs
 from gaitsim.patterns.pattern import fourier_targets
 
@@ -132,7 +132,7 @@ class Model:
                                b["kappa"], b["nu"])
         law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
-        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac)
+        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac, b["lever"])
         pushed = support + ca.vertcat(b["push"], ca.DM.zeros(3))  # world forces on the trunk
         tau = ca.vertcat(pushed, drive + virtual, self.passive(q, qdot, b))
         for i in range(N_POINTS):
@@ -147,9 +147,9 @@ class Model:
         mtp = ca.vertsplit(b["mtp"])
         return mtp_torque(q[N_Q:], qdot[N_Q:], *mtp) if self.n_q > N_Q else ca.MX(0, 1)
 
-    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac):
+    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac, lever):
         """The legs' joint torques (15) that produce the wanted wrench on the trunk."""
-        share_r, share_l = leg_shares(weights)
+        share_r, share_l = leg_shares(weights, trunk_between_feet(q, pos), lever)
         tau_r, tau_l = self.leg_torques(q, qdot, wanted, pos, jac)
         return share_r * tau_r + share_l * tau_l
 
@@ -225,6 +225,12 @@ def targets(t, b: dict):
 def foot_fz(forces):
     """Each foot's vertical contact force [N] (right, left)."""
     return ca.vertcat(*[ca.sum2(forces[2, s]) for s in FEET])
+
+
+def trunk_between_feet(q, pos):
+    """lever_position of the trunk between the centres of the feet's contact points."""
+    right, left = [ca.sum2(pos[:2, s]) / (N_POINTS // 2) for s in FEET]
+    return lever_position(q[:2], right, left)
 
 
 def weights_of(foot_fz):

@@ -10,7 +10,7 @@ from gaitsim.contact import point_force
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.virtual import leg_shares
 from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, point_law, targets,
-                                        weights_of)
+                                        trunk_between_feet, weights_of)
 from gaitsim.dynamics.layout import LAYOUT
 
 
@@ -80,7 +80,8 @@ def _newton_parts(model: Model, t, x, p):
         fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
     fz_feet = foot_fz(contact_forces(pos, vel, b, model.padded))
     maps = _leg_maps(model, q, qdot, pos, jac)
-    shares = leg_shares(weights_of(fz_feet))
+    s = trunk_between_feet(q, pos)
+    shares = leg_shares(weights_of(fz_feet), s, b["lever"])
     joints = ca.vertcat(ca.MX(6, 6), shares[0] * maps[0] + shares[1] * maps[1], ca.MX(toes, 6))
     stiffness[:, :6] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
     damping[:, :6] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
@@ -88,10 +89,10 @@ def _newton_parts(model: Model, t, x, p):
     target, dtarget = targets(t, b)
     wanted = b["virtual_on"] * supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6],
                                                  b["psi"], b["eta"], 1.0)
-    fz = ca.MX.sym("fz", 2)
-    by_force = ca.Function("by_force", [fz], [ca.jacobian(
-        ca.vertcat(*leg_shares(weights_of(fz))), fz)])
-    handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(fz_feet)
+    fz, s_, lever = ca.MX.sym("fz", 2), ca.MX.sym("s"), ca.MX.sym("lever")
+    by_force = ca.Function("by_force", [fz, s_, lever], [ca.jacobian(
+        ca.vertcat(*leg_shares(weights_of(fz), s_, lever)), fz)])
+    handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(fz_feet, s, b["lever"])
     stiffness[6:N_Q, :] += handover @ ca.vertcat(*fz_by_q)
     damping[6:N_Q, :] += handover @ ca.vertcat(*fz_by_qdot)
     return [model.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]

@@ -54,7 +54,7 @@ def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
         contact=params.contact.as_list(), contact_on=float(params.contact_on),
         kappa=params.driving.kappa(), nu=params.driving.nu(), psi=params.support.psi(),
         eta=params.support.eta(), support_on=params.support.switches(),
-        virtual_on=params.support.virtual_switches(),
+        virtual_on=params.support.virtual_switches(), lever=params.support.lever,
         stabilisers=params.stabilisers.as_list(), push=push, mtp=params.mtp.as_list(),
         heel=params.heel.as_list(), t0=t0,
         period=pattern.period, pattern=padded.ravel())

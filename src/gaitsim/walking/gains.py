@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from gaitsim.control.tuned import BOUNDS as TUNABLE
-from gaitsim.control.tuned import FOOT_GAINS, STABILISER_GAINS
+from gaitsim.control.tuned import FOOT_GAINS, LEVER, STABILISER_GAINS
 from gaitsim.dynamics import ModelParameters
 
 SUPPORT_GAINS = {"psi_z": ("z", "psi"), "eta_z": ("z", "eta"),
@@ -26,13 +26,15 @@ def tuned_gains(foot: str = "paper") -> dict[str, float]:
     return dict(FOOT_GAINS[foot])
 
 
-def walk_parameters(gains: dict[str, float] | None = None) -> ModelParameters:
-    """The default walk with some of its tuned gains (TUNABLE's names) changed."""
+def walk_parameters(gains: dict[str, float] | None = None, foot: str = "paper"
+                    ) -> ModelParameters:
+    """A foot's default walk (its tuned gains and lever rule, control/tuned.py) with some of
+    its tuned gains (TUNABLE's names) changed."""
     params = ModelParameters()
-    gains = gains or {}
-    unknown = set(gains) - set(TUNABLE)
+    unknown = set(gains or {}) - set(TUNABLE)
     if unknown:
         raise KeyError(f"not tuned gains: {sorted(unknown)}")
+    gains = {**tuned_gains(foot), **(gains or {})}
     stabilisers = replace(params.stabilisers, **{k: v for k, v in gains.items()
                                                  if k in STABILISER_GAINS})
     components = dict(params.support.components)
@@ -41,10 +43,10 @@ def walk_parameters(gains: dict[str, float] | None = None) -> ModelParameters:
             component, gain = SUPPORT_GAINS[name]
             components[component] = replace(components[component], **{gain: value})
     return replace(params, stabilisers=stabilisers,
-                   support=replace(params.support, components=components))
+                   support=replace(params.support, components=components, lever=LEVER[foot]))
 
 
 def default_walk_parameters(foot: str = "paper") -> ModelParameters:
     """The default walk: ModelParameters() for the paper foot; with another foot, its own
-    tuned gains (control/tuned.py)."""
-    return ModelParameters() if foot == "paper" else walk_parameters(tuned_gains(foot))
+    tuned gains and lever rule (control/tuned.py)."""
+    return ModelParameters() if foot == "paper" else walk_parameters(foot=foot)
