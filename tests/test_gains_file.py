@@ -29,7 +29,7 @@ def test_the_shipped_files_are_their_feet_default_walks(foot):
 
     gains, named = read_gains(resources.files("gaitsim") / "data" / FILES[foot])
     assert gains == tuned_gains(foot)
-    assert walk_parameters(gains) == default_walk_parameters(foot)
+    assert walk_parameters(gains, foot) == default_walk_parameters(foot)
     assert named in (foot, None)
 
 
