@@ -227,10 +227,14 @@ def foot_fz(forces):
     return ca.vertcat(*[ca.sum2(forces[2, s]) for s in FEET])
 
 
+def feet_centres(pos):
+    """Each foot's (right, left) horizontal centre, the mean of its contact points [m]."""
+    return [ca.sum2(pos[:2, s]) / (N_POINTS // 2) for s in FEET]
+
+
 def trunk_between_feet(q, pos):
-    """lever_position of the trunk between the centres of the feet's contact points."""
-    right, left = [ca.sum2(pos[:2, s]) / (N_POINTS // 2) for s in FEET]
-    return lever_position(q[:2], right, left)
+    """lever_position of the trunk between the feet's centres."""
+    return lever_position(q[:2], *feet_centres(pos))
 
 
 def weights_of(foot_fz):
@@ -242,6 +246,6 @@ def feet(pos, forces):
     """Support weight (right, left) from each foot's vertical force, and each foot's mean
     lateral position [m]."""
     weights = weights_of(foot_fz(forces))
-    feet_y = ca.vertcat(*[ca.sum2(pos[1, s]) for s in FEET]) / (N_POINTS // 2)
+    feet_y = ca.vertcat(*[centre[1] for centre in feet_centres(pos)])
     return weights, feet_y
 

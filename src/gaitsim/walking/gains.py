@@ -31,10 +31,10 @@ def walk_parameters(gains: dict[str, float] | None = None, foot: str = "paper"
     """A foot's default walk (its tuned gains and lever rule, control/tuned.py) with some of
     its tuned gains (TUNABLE's names) changed."""
     params = ModelParameters()
-    unknown = set(gains or {}) - set(TUNABLE)
+    gains = {**tuned_gains(foot), **(gains or {})}
+    unknown = set(gains) - set(TUNABLE)
     if unknown:
         raise KeyError(f"not tuned gains: {sorted(unknown)}")
-    gains = {**tuned_gains(foot), **(gains or {})}
     stabilisers = replace(params.stabilisers, **{k: v for k, v in gains.items()
                                                  if k in STABILISER_GAINS})
     components = dict(params.support.components)
@@ -47,6 +47,6 @@ def walk_parameters(gains: dict[str, float] | None = None, foot: str = "paper"
 
 
 def default_walk_parameters(foot: str = "paper") -> ModelParameters:
-    """The default walk: ModelParameters() for the paper foot; with another foot, its own
-    tuned gains and lever rule (control/tuned.py)."""
-    return ModelParameters() if foot == "paper" else walk_parameters(foot=foot)
+    """The default walk of a foot: its own tuned gains and lever rule (control/tuned.py; for the
+    paper foot, ModelParameters()'s)."""
+    return walk_parameters(foot=foot)
