@@ -14,7 +14,7 @@ Prints, in one process:
 - how much the vertical GRF changes when the tolerances are ten times tighter (largest
   difference over the walk, % of the peak): the tolerance must keep it under 1 %.
 
-    python benchmarks/walk.py [--duration 10] [--repeat 3] [--json FILE]
+    python benchmarks/walk.py [--duration 10] [--repeat 3] [--foot paper] [--json FILE]
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ import numpy as np
 
 import gaitsim
 from gaitsim.body.skeleton import COORDINATES, N_Q
+from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.dynamics.build import CompiledModel
 from gaitsim.export.mujoco import mjcf_text
 from gaitsim.simulate import run as run_module
@@ -136,9 +137,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--foot", default=DEFAULT_FOOT, choices=FOOT_MODELS,
+                    help=f"the walk's foot model (default: {DEFAULT_FOOT})")
     ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
-    walk = gaitsim.Walk()
+    walk = gaitsim.Walk(foot=args.foot)
     settings = gaitsim.IntegratorSettings()
     wall, result, parts = gaitsim_walk(walk, args.duration, settings, args.repeat)
     simulated = float(result.t[-1] - result.t[0])
@@ -146,7 +149,7 @@ def main():
     mj_wall, mj_steps = mujoco_walk(walk, args.duration, args.repeat)
     tighter, change = convergence(walk, args.duration, settings.rtol)
     figures = {
-        "duration_s": simulated, "status": result.status,
+        "duration_s": simulated, "status": result.status, "foot": args.foot,
         "gaitsim": {"wall_s": wall, "real_time_factor": simulated / wall,
                     "sample_rate_hz": settings.sample_rate, "rtol": settings.rtol,
                     "steps": stats["nsteps"], "rhs_evaluations": stats["nfevals"],

@@ -68,12 +68,13 @@ def test_the_heel_points_are_the_pads_and_the_others_the_laws():
 def test_the_heel_points_are_the_ones_named_heel():
     assert {CONTACT_POINTS[i % 5] for i in HEELS} == {"heel_medial", "heel_lateral"}
     assert Model(with_foot(load_subject(), "heelpad")).padded == tuple(sorted(HEELS))
-    assert Model(load_subject()).padded == ()
+    assert Model(load_subject()).padded == tuple(sorted(HEELS))  # the default foot
+    assert Model(with_foot(load_subject(), "paper")).padded == ()
 
 
 def test_the_paper_foot_does_not_see_the_pad():
     """The paper foot's forces are the law's at every point, whatever p's pad holds."""
-    contact = _contact(Model(load_subject()))
+    contact = _contact(Model(with_foot(load_subject(), "paper")))
     plain = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)))
     padded = plain.copy()
     padded[LAYOUT.slices()["heel"]] = (0.3, 0.1, 4.0)
@@ -117,7 +118,7 @@ def _drop(compiled, params=None):
     return result
 
 
-def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heelpad, compiled):
+def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heelpad):
     """Through the impact and the settling MuJoCo's accelerations under the same applied
     forces agree with ours (1e-8 of the acceleration scale).  The softer heel takes the
     impact's peak off the heel points (against the paper foot's drop), and at rest the
@@ -129,7 +130,7 @@ def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heel
         ours = result.qddot[i]
         theirs = engine.accelerations(result, i)
         np.testing.assert_allclose(theirs, ours, rtol=0, atol=1e-8 * max(1.0, np.abs(ours).max()))
-    paper = _drop(compiled)
+    paper = _drop(compile_model(Model(with_foot(load_subject(), "paper"))))
     heels = sorted(HEELS)
     peak = [r.point_forces[:, heels, 2].max() for r in (result, paper)]
     assert peak[0] < 0.9 * peak[1]
@@ -156,7 +157,8 @@ def test_out_of_bounds_ratios_are_named(field, value):
 
 
 def test_the_heelpad_foot_walks_with_its_own_gains(tmp_path, capsys):
-    pad, paper = tuned_gains("heelpad"), tuned_gains()
+    pad, paper = tuned_gains("heelpad"), tuned_gains("paper")
+    assert tuned_gains() == pad  # the default foot
     assert pad != paper
     assert gaitsim.Walk(foot="heelpad").params.support.components["z"].psi == pad["psi_z"]
     assert main(["walk", "--foot", "heelpad", "--duration", "0.2", "--out",

@@ -54,13 +54,14 @@ def test_names_and_groups():
 
 def test_a_foot_models_own_parameters_belong_to_its_walks_alone():
     with pytest.raises(InputError, match="names no parameter of a walk on the paper foot"):
-        select("foot")
-    assert select("foot", "heelpad") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio"]
+        select("foot", "paper")
+    assert select("foot") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio"]  # the default
     assert select("foot", "toes") == ["mtp.stiffness", "mtp.damping"]
-    assert len(select(None)) == len(PARAMETERS) - 5
+    assert len(select(None, "paper")) == len(PARAMETERS) - 5
+    assert len(select(None)) == len(PARAMETERS) - 2
     assert all(has(n, "heelpad") for n in select(None, "heelpad"))
     with pytest.raises(InputError, match="heel.h_ratio belongs to the heelpad foot"):
-        select("contact.k,heel.h_ratio")
+        select("contact.k,heel.h_ratio", "paper")
 
 
 def test_the_command_writes_its_tables_and_resumes(tmp_path, capsys, compiled):
@@ -117,6 +118,7 @@ def test_a_grid_walks_every_combination_and_resumes(tmp_path, capsys, compiled):
 ])
 def test_a_bad_grid_exits_2_and_writes_nothing(tmp_path, capsys, vary, message):
     out = tmp_path / "grid"
-    assert main(["sweep", "--vary", vary, "--duration", "1", "--out", str(out)]) == 2
+    assert main(["sweep", "--foot", "paper", "--vary", vary, "--duration", "1",
+                 "--out", str(out)]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()

@@ -1,5 +1,7 @@
 """The default walk over 20 s: it does not fall, keeps speed, heading and line, and is regular;
-and it still walks with each contact constant 20 % off (the paper's claim of insensitivity).
+it still walks with each contact constant 20 % off (the paper's claim of insensitivity), on
+scaled bodies, replayed faster and slower and after pushes.  The default foot is the heelpad
+foot (docs/model.md); the paper's foot (`foot="paper"`) is tested beside it.
 
 The default walk has all six supporting components off: nothing acts on the body from outside
 but gravity and the ground (docs/walking.md).
@@ -19,12 +21,29 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 55.0  # % of the measured maximum: the default walk reaches 50.5 and 50.2
+LIMIT_REACHED = 36.0  # % of the measured maximum: the default walk reaches 29.7 and 29.3
 
 
 def _walk(walk: gaitsim.Walk):
     result = walk.run(DURATION)
     return result, result.summary()
+
+
+def _against_plates(walk, result) -> dict:
+    """Vertical GRF of the walk's stances from 2.5 s on against subject01's force plates."""
+    return against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
+                          read_force_plates(DEFAULT_PLATES), walk.weight, 72.6 * GRAVITY, 2.5)
+
+
+def _straight(result, s) -> None:
+    """Issue 4's acceptance of a 20 s walk without support."""
+    assert result.status == "complete", result.message
+    assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
+    assert abs(s["heading_drift_deg"]) < 10.0
+    assert abs(s["lateral_drift_m"]) < 0.5
+    assert s["stride_time_cv_after_two"] < 0.03
+    assert s["strides"] >= 15
+    assert np.all(result.supporting_wrench == 0.0)
 
 
 @pytest.fixture(scope="module")
@@ -37,26 +56,14 @@ def default_walk(nominal):
     return _walk(nominal)
 
 
-def test_default_walk_20_s(default_walk):
-    result, s = default_walk
-    assert result.status == "complete", result.message
-    assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
-    assert abs(s["heading_drift_deg"]) < 10.0
-    assert abs(s["lateral_drift_m"]) < 0.5
-    assert s["stride_time_cv_after_two"] < 0.03
-    assert s["strides"] >= 15
-    assert np.all(result.supporting_wrench == 0.0)
+def test_default_walk_20_s(nominal, default_walk):
+    assert nominal.subject.foot_model == "heelpad"
+    _straight(*default_walk)
 
 
 @pytest.fixture(scope="module")
-def grf_agreement(default_walk, nominal, trials) -> dict:
-    """Vertical GRF of the walk's stances from 2.5 s on against subject01's force plates."""
-    result = default_walk[0]
-    plates = read_force_plates(trials / "opensim_subject01_treadmill"
-                               / "subject01_walk1_grf_15s.mot")
-    return against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
-                          plates, nominal.weight,
-                          72.6 * GRAVITY, 2.5)
+def grf_agreement(default_walk, nominal) -> dict:
+    return _against_plates(nominal, default_walk[0])
 
 
 def test_default_walk_grf_against_subject01(grf_agreement):
@@ -91,101 +98,23 @@ def test_scaled_subjects_walk_20_s(height, mass):
     """The default walk scaled to the body by dynamic similarity (walking/scaling.py) is not
     the default subject's alone: smaller, larger, lighter and heavier people (scale_subject)
     walk the default pattern 20 s too, as straight as the default walk must (issue 14: from
-    1.50 m 45 kg to 1.95 m 110 kg).  1.55 m, 1.95 m and 1.90 m were in the search that found
-    the gains, the others not."""
+    1.50 m 45 kg to 1.95 m 110 kg).  1.50 m 45 kg and 1.95 m 110 kg were in the last search
+    that found the gains (docs/model.md), the others not."""
     result, s = _walk(gaitsim.Walk(height=height, mass=mass))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
     assert abs(s["lateral_drift_m"]) < 0.5
 
 
-def test_the_toes_foot_walks_20_s():
-    """The toes foot (docs/model.md), with its own tuned gains, walks the default pattern 20 s
-    without support as the default walk must, and each foot is on the ground for the measured
-    share of the stride within 2 points (the paper foot: 6 points short)."""
-    walk = gaitsim.Walk(foot="toes")
-    result, s = _walk(walk)
-    assert result.status == "complete", result.message
-    assert result.q.shape[1] == 23
-    assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
-    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
-    assert s["stride_time_cv_after_two"] < 0.03 and np.all(result.supporting_wrench == 0.0)
-    plates = read_force_plates(DEFAULT_PLATES)
-    found = against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
-                           plates, walk.weight, 72.6 * GRAVITY, 2.5)
-    for c in found.values():
-        assert abs(c["stance_fraction"]["simulated"] - c["stance_fraction"]["measured"]) < 0.02
-
-
-@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0)])
-def test_the_toes_foot_walks_the_scaled_bodies(height, mass):
-    result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="toes"))
-    assert result.status == "complete", result.message
-    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
-
-
-@pytest.fixture(scope="module")
-def heelpad_walk():
-    walk = gaitsim.Walk(foot="heelpad")
-    return walk, *_walk(walk)
-
-
-def test_the_heelpad_foot_walks_20_s(heelpad_walk):
-    """The heelpad foot (docs/model.md), with its own gains, walks the default pattern 20 s
-    without support as the default walk must."""
-    _, result, s = heelpad_walk
-    assert result.status == "complete", result.message
-    assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
-    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
-    assert s["stride_time_cv_after_two"] < 0.03 and np.all(result.supporting_wrench == 0.0)
-
-
-def test_the_heelpad_foot_is_closer_to_the_plates(heelpad_walk, grf_agreement):
-    """Against subject01's plates the softer heel takes the largest vertical difference from
-    the paper foot's 50 % to 30 % (guarded at 36 %, and 10 points under the paper foot's);
-    the RMSE (16 % BW) and r (0.89) stay the paper foot's."""
-    walk, result, _ = heelpad_walk
-    found = against_plates(result.t, {f: result.grf[:, i, :] for i, f in enumerate("rl")},
-                           read_force_plates(DEFAULT_PLATES), walk.weight, 72.6 * GRAVITY, 2.5)
-    for foot, c in found.items():
-        paper = grf_agreement[foot]
-        assert c["stances_simulated"] >= 12, foot
-        assert c["max_difference_percent_of_max"] < 36.0, foot
-        assert (c["max_difference_percent_of_max"]
-                < paper["max_difference_percent_of_max"] - 10.0), foot
-        assert c["rmse_percent_bw"] < paper["rmse_percent_bw"] + 0.5, foot
-        assert c["pearson_r"] > 0.87, foot
-
-
-@pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
-@pytest.mark.parametrize("factor", [0.8, 1.2])
-def test_the_heelpad_foot_walks_with_contact_constants_20_percent_off(heelpad_walk, name,
-                                                                       factor):
-    walk = heelpad_walk[0]
-    contact = dataclasses.replace(walk.params.contact,
-                                  **{name: getattr(walk.params.contact, name) * factor})
-    result, s = _walk(walk.varied(dataclasses.replace(walk.params, contact=contact)))
-    assert result.status == "complete", result.message
-    assert abs(s["heading_drift_deg"]) < 10.0
-
-
-@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0), (1.45, 40.0)])
-def test_the_heelpad_foot_walks_the_scaled_bodies(height, mass):
-    result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="heelpad"))
-    assert result.status == "complete", result.message
-    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
-
-
 @pytest.mark.parametrize("direction, phase", [
     (d, p) for d in ("forward", "backward") for p in (0.0, 0.25, 0.5, 0.75)]
     + [(d, p) for d in ("left", "right") for p in (0.25, 0.75)])
-def test_the_heelpad_foot_survives_pushes_of_15_n_s(heelpad_walk, direction, phase):
-    """Issue 14's pushes (150 N for 0.1 s) in the 12 of its 16 cells that the heelpad foot's
-    gains survive (docs/walking.md); the paper foot falls after backward ones at heel strike.
-    The sideways pushes at heel strike (0 and 50 %) are still lost."""
-    walk = heelpad_walk[0]
-    push = stride_push(walk.pattern.period, 15.0, direction, phase, 0.1)
-    result = walk.run(8.0, pushes=(push,))
+def test_default_walk_survives_pushes_of_15_n_s(nominal, direction, phase):
+    """Issue 14's pushes (150 N for 0.1 s) in the 12 of its 16 cells that the default walk
+    survives (docs/walking.md, 'Pushes'); the paper foot falls after backward ones at heel
+    strike.  The sideways pushes at heel strike (0 and 50 %) are still lost."""
+    push = stride_push(nominal.pattern.period, 15.0, direction, phase, 0.1)
+    result = nominal.run(8.0, pushes=(push,))
     assert result.status == "complete", result.message
 
 
@@ -195,6 +124,70 @@ def test_the_default_pattern_replayed_15_percent_slower_and_faster(rate):
     result, s = _walk(walk)
     assert result.status == "complete", result.message
     assert abs(s["mean_speed_m_per_s"] / s["pattern_speed_m_per_s"] - 1) < 0.10
+    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+
+
+@pytest.fixture(scope="module")
+def paper_walk():
+    walk = gaitsim.Walk(foot="paper")
+    return walk, *_walk(walk)
+
+
+def test_the_paper_foot_walks_20_s(paper_walk):
+    """The paper's foot (docs/model.md), with its own gains, walks the default pattern 20 s
+    without support as the default walk must."""
+    _straight(*paper_walk[1:])
+
+
+def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
+    """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
+    at 55 %); the heelpad foot's softer heel takes it to 30 %, at least 10 points under it, with
+    the RMSE (16 % BW) no worse."""
+    found = _against_plates(paper_walk[0], paper_walk[1])
+    for foot, paper in found.items():
+        c = grf_agreement[foot]
+        assert paper["stances_simulated"] >= 12, foot
+        assert paper["max_difference_percent_of_max"] < 55.0, foot
+        assert paper["pearson_r"] > 0.88, foot
+        assert (c["max_difference_percent_of_max"]
+                < paper["max_difference_percent_of_max"] - 10.0), foot
+        assert c["rmse_percent_bw"] < paper["rmse_percent_bw"] + 0.5, foot
+
+
+@pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
+@pytest.mark.parametrize("factor", [0.8, 1.2])
+def test_the_paper_foot_walks_with_contact_constants_20_percent_off(paper_walk, name, factor):
+    walk = paper_walk[0]
+    contact = dataclasses.replace(walk.params.contact,
+                                  **{name: getattr(walk.params.contact, name) * factor})
+    result, s = _walk(walk.varied(dataclasses.replace(walk.params, contact=contact)))
+    assert result.status == "complete", result.message
+    assert abs(s["heading_drift_deg"]) < 10.0
+
+
+@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0), (1.45, 40.0)])
+def test_the_paper_foot_walks_the_scaled_bodies(height, mass):
+    result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="paper"))
+    assert result.status == "complete", result.message
+    assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
+
+
+def test_the_toes_foot_walks_20_s():
+    """The toes foot (docs/model.md), with its own tuned gains, walks the default pattern 20 s
+    without support as the default walk must, and each foot is on the ground for the measured
+    share of the stride within 2 points (the heelpad and paper feet: 6 points short)."""
+    walk = gaitsim.Walk(foot="toes")
+    result, s = _walk(walk)
+    _straight(result, s)
+    assert result.q.shape[1] == 23
+    for c in _against_plates(walk, result).values():
+        assert abs(c["stance_fraction"]["simulated"] - c["stance_fraction"]["measured"]) < 0.02
+
+
+@pytest.mark.parametrize("height, mass", [(1.50, 45.0), (1.95, 110.0)])
+def test_the_toes_foot_walks_the_scaled_bodies(height, mass):
+    result, s = _walk(gaitsim.Walk(height=height, mass=mass, foot="toes"))
+    assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0 and abs(s["lateral_drift_m"]) < 0.5
 
 

@@ -18,6 +18,7 @@ from functools import cache
 
 from gaitsim.analysis.effects import EFFECTS, grf_difference, walk_effects
 from gaitsim.body.subject import CONTACT_POINTS, subject_from_dict
+from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
 from gaitsim.control.driving import JointGains
@@ -54,7 +55,7 @@ def has(name: str, foot: str) -> bool:
     return owner is None or owner == foot
 
 
-def select(names: str | None, foot: str = "paper") -> list[str]:
+def select(names: str | None, foot: str = DEFAULT_FOOT) -> list[str]:
     """Parameter names from a comma-separated list of names and group names (all if None),
     those of a walk on this foot model."""
     if names is None:

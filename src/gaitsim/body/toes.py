@@ -1,4 +1,5 @@
-"""The foot models: the paper's rigid foot, and a foot that rolls over its toes.
+"""The foot models: the paper's rigid foot, a foot that rolls over its toes, and the paper's
+foot with a softer heel, the default (it validates better against force plates: docs/model.md).
 
 ``paper``: the foot is one rigid frustum carrying all five force points (section 2.3).
 
@@ -24,7 +25,7 @@ from dataclasses import dataclass
 from gaitsim.body.frustum import FrustumMass, frustum_mass
 
 FOOT_MODELS = ("paper", "toes", "heelpad")
-DEFAULT_FOOT = "paper"
+DEFAULT_FOOT = "heelpad"
 TOE_POINTS = ("toe",)  # the contact points carried by the toes in the toes model
 HEEL_POINTS = ("heel_medial", "heel_lateral")  # the points under the heelpad foot's pad
 

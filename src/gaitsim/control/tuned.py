@@ -1,11 +1,11 @@
-"""The default walk's feedback gains: what `gaitsim tune` found, read from the shipped
-data/tuned_walk.json, for the toes foot from data/tuned_walk_toes.json and for the heelpad foot
-from data/tuned_walk_heelpad.json (the files also say how they were found).  This file is where
+"""The default walks' feedback gains: what `gaitsim tune` found, per foot model, read from the
+shipped data/tuned_walk_heelpad.json (the default foot), data/tuned_walk.json (the paper foot)
+and data/tuned_walk_toes.json (the files also say how they were found).  This file is where
 their values come from; BOUNDS are where the search may take them.  read_gains reads these files
 and the files an earlier `gaitsim tune` wrote, for --gains.
 
-The stabilisers' deltas are the defaults of Stabilisers; the virtual support's psi and eta of
-z, pitch and roll are those of the default SupportingWrench.  LEVER is how each foot's default
+The default foot's stabiliser deltas are the defaults of Stabilisers; its virtual support's psi
+and eta of z, pitch and roll and its lever are those of the default SupportingWrench.  LEVER is how each foot's default
 walk shares the virtual support between the legs (SupportingWrench.lever): the heelpad foot by
 the lever rule, which takes its largest vertical GRF difference from 32 to 30 % (docs/walking.md).
 """
@@ -17,6 +17,7 @@ import math
 from importlib import resources
 from pathlib import Path
 
+from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.common.errors import InputError
 
 BOUNDS = {
@@ -65,4 +66,4 @@ def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
 
 FOOT_GAINS = {foot: read_gains(resources.files("gaitsim") / "data" / name)[0]
               for foot, name in FILES.items()}
-GAINS = FOOT_GAINS["paper"]  # the defaults of Stabilisers and SupportingWrench
+GAINS = FOOT_GAINS[DEFAULT_FOOT]  # the defaults of Stabilisers and SupportingWrench

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.control.tuned import BOUNDS as TUNABLE
 from gaitsim.control.tuned import FOOT_GAINS, LEVER, STABILISER_GAINS
 from gaitsim.dynamics import ModelParameters
@@ -21,12 +22,12 @@ SUPPORT_GAINS = {"psi_z": ("z", "psi"), "eta_z": ("z", "eta"),
                  "psi_roll": ("roll", "psi"), "eta_roll": ("roll", "eta")}
 
 
-def tuned_gains(foot: str = "paper") -> dict[str, float]:
+def tuned_gains(foot: str = DEFAULT_FOOT) -> dict[str, float]:
     """The default walk's values of the tuned gains, for a foot model (body/toes.py)."""
     return dict(FOOT_GAINS[foot])
 
 
-def walk_parameters(gains: dict[str, float] | None = None, foot: str = "paper"
+def walk_parameters(gains: dict[str, float] | None = None, foot: str = DEFAULT_FOOT
                     ) -> ModelParameters:
     """A foot's default walk (its tuned gains and lever rule, control/tuned.py) with some of
     its tuned gains (TUNABLE's names) changed."""
@@ -46,7 +47,7 @@ def walk_parameters(gains: dict[str, float] | None = None, foot: str = "paper"
                    support=replace(params.support, components=components, lever=LEVER[foot]))
 
 
-def default_walk_parameters(foot: str = "paper") -> ModelParameters:
+def default_walk_parameters(foot: str = DEFAULT_FOOT) -> ModelParameters:
     """The default walk of a foot: its own tuned gains and lever rule (control/tuned.py; for the
-    paper foot, ModelParameters()'s)."""
+    default foot, ModelParameters()'s)."""
     return walk_parameters(foot=foot)
