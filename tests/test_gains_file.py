@@ -79,11 +79,11 @@ def test_a_walk_takes_the_files_gains(compiled, tmp_path, capsys):
     from gaitsim.cli import main
 
     gains = {**tuned_gains(), "delta_y": 0.5, "eta_z": 4321.0}
-    path = _file(tmp_path, _doc(gains=gains, foot="heelpad"))
+    path = _file(tmp_path, _doc(gains=gains, foot="toes"))
     out = tmp_path / "walk"
     assert main(["walk", "--duration", "0.05", "--quiet", "--gains", str(path),
                  "--out", str(out)]) == 0
-    assert "tuned for the heelpad foot" in capsys.readouterr().err
+    assert "tuned for the toes foot" in capsys.readouterr().err
     params = json.loads((out / "summary.json").read_text())["parameters"]["model"]
     assert params["stabilisers"]["delta_y"] == pytest.approx(0.5, rel=1e-12)
     assert params["support"]["components"]["z"]["eta"] == pytest.approx(4321.0, rel=1e-12)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from gaitsim import tune as tuning
+from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.walking import TUNABLE, tuned_gains, walk_parameters
 
 
@@ -33,7 +34,9 @@ def test_held_gains_keep_their_start_values(compiled):
     found = tuning.tune(None, settings, workers=1)
     start = tuned_gains()
     assert all(found["gains"][name] == start[name] for name in held)
-    assert all(found["gains"][name] != start[name] for name in TUNABLE if name not in held)
+    inside = [n for n in TUNABLE if n not in held and start[n] not in TUNABLE[n]]
+    assert len(inside) >= 6  # a gain at a bound may stay there: the search clips to the bounds
+    assert all(found["gains"][name] != start[name] for name in inside)
     worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
     z = np.array([np.log(found["gains"][n] / start[n]) for n in tuning.free(settings)])
     assert tuning.cost(z, worker) == pytest.approx(found["cost"], rel=1e-6)
@@ -119,7 +122,7 @@ def test_the_search_starts_from_the_gains_given(compiled):
                                    subjects=(), hold=("eta_z", "psi_z"),
                                    start=tuple(start.items()))
     found = tuning.tune(None, settings, workers=1)
-    assert found["start"] == start and found["foot"] == "paper"
+    assert found["start"] == start and found["foot"] == DEFAULT_FOOT
     assert found["gains"]["eta_z"] == 3000.0 and found["gains"]["psi_z"] == start["psi_z"]
     worker = tuning.prepared(tuning.tuning_key(tuning._subject(None), settings))
     z = np.array([np.log(found["gains"][n] / start[n]) for n in tuning.free(settings)])

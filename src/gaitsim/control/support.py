@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from gaitsim.body.skeleton import ROOT_COORDINATES
+from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
-from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.control.tuned import GAINS, LEVER
 
 COMPONENTS = ("x", "y", "z", "yaw", "pitch", "roll")
@@ -62,9 +62,10 @@ class SupportingWrench:
     default walk's (none from outside), :meth:`paper` all six from outside (the paper's)."""
 
     components: dict[str, ForceGains | TorqueGains] = field(default_factory=_default_components)
-    lever: float = param(LEVER[DEFAULT_FOOT], "1", 0.0, 1.0, "how the legs share the virtual components in double "
-                         "support: 0 by their support weights, 1 by the lever rule on where the "
-                         "trunk stands between the feet (control/virtual.py)")
+    lever: float = param(LEVER[DEFAULT_FOOT], "1", 0.0, 1.0, "how the legs share the virtual "
+                         "components in double support: 0 by their support weights, 1 by the "
+                         "lever rule on where the trunk stands between the feet "
+                         "(control/virtual.py)")
 
     def __post_init__(self):
         if set(self.components) != set(COMPONENTS):
