@@ -18,7 +18,6 @@ law: it measures, it is not a mode of gaitsim.
 """
 import os, sys, tempfile, time
 import casadi as ca
-import numpy as np
 variant = sys.argv[1]
 os.environ["GAITSIM_CACHE"] = tempfile.mkdtemp(prefix=f"smooth_{variant}_")
 import gaitsim
