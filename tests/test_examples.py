@@ -24,6 +24,9 @@ def test_example_runs(script, tmp_path, compiled):
         assert doc["status"] == "complete" and doc["t_end"] == 10.0
         assert doc["parameters"]["subject"]["height"] == 1.6
         assert doc["parameters"]["subject"]["mass"] == 55.0
+    if script.stem == "own_trial":  # subject11's trial on its own body, the default foot
+        doc = json.loads((tmp_path / "results" / "own_trial" / "summary.json").read_text())
+        assert doc["status"] == "complete" and doc["t_end"] == 10.0
 
 
 def test_the_scripted_walk_is_ten_lines_with_no_private_import():
