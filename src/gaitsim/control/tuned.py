@@ -7,8 +7,7 @@ and the files an earlier `gaitsim tune` wrote, for --gains.
 The default foot's stabiliser deltas are the defaults of Stabilisers; its virtual support's psi
 and eta of z, pitch and roll and its lever are those of the default SupportingWrench.  LEVER is
 how each foot's default walk shares the virtual support between the legs
-(SupportingWrench.lever): the heelpad foot by the lever rule, which takes its largest vertical
-GRF difference from 32 to 30 % (docs/walking.md).
+(SupportingWrench.lever): the heelpad foot by the lever rule (docs/walking.md).
 """
 
 from __future__ import annotations
