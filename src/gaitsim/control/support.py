@@ -11,10 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from gaitsim.body.skeleton import ROOT_COORDINATES
-from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.common.errors import InputError
 from gaitsim.common.parameters import check, param
-from gaitsim.control.tuned import GAINS, LEVER
+from gaitsim.control.tuned import DEFAULT_LEVER, GAINS
 
 COMPONENTS = ("x", "y", "z", "yaw", "pitch", "roll")
 
@@ -62,7 +61,7 @@ class SupportingWrench:
     default walk's (none from outside), :meth:`paper` all six from outside (the paper's)."""
 
     components: dict[str, ForceGains | TorqueGains] = field(default_factory=_default_components)
-    lever: float = param(LEVER[DEFAULT_FOOT], "1", 0.0, 1.0, "how the legs share the virtual "
+    lever: float = param(DEFAULT_LEVER, "1", 0.0, 1.0, "how the legs share the virtual "
                          "components in double support: 0 by their support weights, 1 by the "
                          "lever rule on where the trunk stands between the feet "
                          "(control/virtual.py)")

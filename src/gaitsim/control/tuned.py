@@ -67,3 +67,4 @@ def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
 FOOT_GAINS = {foot: read_gains(resources.files("gaitsim") / "data" / name)[0]
               for foot, name in FILES.items()}
 GAINS = FOOT_GAINS[DEFAULT_FOOT]  # the defaults of Stabilisers and SupportingWrench
+DEFAULT_LEVER = LEVER[DEFAULT_FOOT]  # the default of SupportingWrench.lever

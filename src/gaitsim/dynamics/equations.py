@@ -125,14 +125,15 @@ class Model:
         target, dtarget = targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
         forces = contact_forces(pos, vel, b, self.padded)
-        weights, feet_y = feet(pos, forces)
+        weights, centres = weights_of(foot_fz(forces)), feet_centres(pos)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
-                                 b["stabilisers"], feet_y)
+                                 b["stabilisers"], ca.vertcat(*[c[1] for c in centres]))
         drive = driving_torque(q[6:N_Q], qdot[6:N_Q], target[6:] + offsets, dtarget[6:],
                                b["kappa"], b["nu"])
         law = supporting_wrench(q[:6], qdot[:6], target[:6], dtarget[:6], b["psi"], b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
-        virtual = self._virtual_torques(q, qdot, wanted, weights, pos, jac, b["lever"])
+        shares = leg_shares(weights, lever_position(q[:2], *centres), b["lever"])
+        virtual = self._virtual_torques(q, qdot, wanted, shares, pos, jac)
         pushed = support + ca.vertcat(b["push"], ca.DM.zeros(3))  # world forces on the trunk
         tau = ca.vertcat(pushed, drive + virtual, self.passive(q, qdot, b))
         for i in range(N_POINTS):
@@ -147,9 +148,10 @@ class Model:
         mtp = ca.vertsplit(b["mtp"])
         return mtp_torque(q[N_Q:], qdot[N_Q:], *mtp) if self.n_q > N_Q else ca.MX(0, 1)
 
-    def _virtual_torques(self, q, qdot, wanted, weights, pos, jac, lever):
-        """The legs' joint torques (15) that produce the wanted wrench on the trunk."""
-        share_r, share_l = leg_shares(weights, trunk_between_feet(q, pos), lever)
+    def _virtual_torques(self, q, qdot, wanted, shares, pos, jac):
+        """The legs' joint torques (15) that produce the wanted wrench on the trunk, each leg's
+        times its share (control/virtual.py)."""
+        share_r, share_l = shares
         tau_r, tau_l = self.leg_torques(q, qdot, wanted, pos, jac)
         return share_r * tau_r + share_l * tau_l
 
@@ -240,12 +242,3 @@ def trunk_between_feet(q, pos):
 def weights_of(foot_fz):
     """Support weights (right, left) from the feet's vertical forces."""
     return ca.vertcat(*[support_weight(f) for f in ca.vertsplit(foot_fz)])
-
-
-def feet(pos, forces):
-    """Support weight (right, left) from each foot's vertical force, and each foot's mean
-    lateral position [m]."""
-    weights = weights_of(foot_fz(forces))
-    feet_y = ca.vertcat(*[centre[1] for centre in feet_centres(pos)])
-    return weights, feet_y
-
