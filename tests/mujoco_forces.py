@@ -5,6 +5,7 @@ import mujoco
 import numpy as np
 
 from gaitsim.body.skeleton import N_Q
+from gaitsim.body.subject import N_POINTS
 from gaitsim.control.toes import MtpJoint, mtp_torque
 from gaitsim.export.mujoco import mjcf_text
 
@@ -20,7 +21,8 @@ class Engine:
 
     def accelerations(self, result, i, mtp: MtpJoint = MtpJoint()) -> np.ndarray:
         """MuJoCo's qacc (in our order) under the forces of sample i: contact forces at the
-        points, driving torques, the supporting wrench and (toes foot) the MTP torques."""
+        points, the sole patches' moments about the vertical on the feet (heelpad foot), driving
+        torques, the supporting wrench and (toes foot) the MTP torques."""
         mj, data, order = self.mj, self.data, self.order
         data.qpos[order], data.qvel[order] = result.q[i], result.qdot[i]
         tau = np.zeros(len(order))
@@ -34,6 +36,10 @@ class Engine:
         for k, site in enumerate(self.sites):
             mujoco.mj_applyFT(mj, data, result.point_forces[i, k], np.zeros(3),
                               result.point_positions[i, k], mj.site_bodyid[site],
+                              data.qfrc_applied)
+        for k, site in enumerate(self.sites[:N_POINTS:N_POINTS // 2]):  # each foot's first point
+            mujoco.mj_applyFT(mj, data, np.zeros(3), [0.0, 0.0, result.spin_moments[i, k]],
+                              result.point_positions[i, 5 * k], mj.site_bodyid[site],
                               data.qfrc_applied)
         mujoco.mj_forward(mj, data)
         return data.qacc[order].copy()

@@ -72,7 +72,8 @@ def test_a_body_at_rest_on_plates_under_its_centre_of_mass_has_no_residual(stand
 
 def test_a_foot_wrench_at_a_contact_point_acts_as_that_point_s_force(standing):
     """The centre of pressure's Jacobian: a force at the (non-anchor) first metatarsal point and
-    a free moment give what the point's own Jacobian and the foot's rotation give."""
+    a free moment give what the point's own Jacobian and the foot's rotation give; a sole
+    patch's moment about the vertical acts as a free moment."""
     model, inverse, q = standing
     qdot = np.linspace(-1, 1, model.n_q)
     qddot = np.linspace(2, -2, model.n_q)
@@ -80,10 +81,15 @@ def test_a_foot_wrench_at_a_contact_point_acts_as_that_point_s_force(standing):
     pos = np.asarray(ca.Function("p", [qs, qd], [model.contact_kinematics(qs, qd)[0]])(q, qdot))
     forces = np.zeros((3, 10))
     forces[:, 2], forces[:, 7] = [30.0, -20.0, 400.0], [-10.0, 5.0, 300.0]
-    by_points = np.asarray(inverse.with_points(q, qdot, qddot, forces)).ravel()
+    by_points = np.asarray(inverse.with_points(q, qdot, qddot, forces, [0.0, 0.0])).ravel()
     by_feet = np.asarray(inverse.with_feet(q, qdot, qddot, forces[:, [2, 7]], pos[:, [2, 7]],
                                            [0.0, 0.0])).ravel()
     np.testing.assert_allclose(by_feet, by_points, atol=1e-9)
+    spun = np.asarray(inverse.with_points(q, qdot, qddot, forces, [3.0, -2.0])).ravel()
+    by_feet = np.asarray(inverse.with_feet(q, qdot, qddot, forces[:, [2, 7]], pos[:, [2, 7]],
+                                           [3.0, -2.0])).ravel()
+    np.testing.assert_allclose(by_feet, spun, atol=1e-9)
+    assert np.abs(spun - by_points).max() > 1.0  # the patches' moments act
     rigid = np.asarray(inverse.rigid(q, qdot, qddot)).ravel()
     flight = np.asarray(inverse.with_feet(q, qdot, qddot, np.zeros((3, 2)), pos[:, [2, 7]],
                                           [0.0, 0.0])).ravel()

@@ -55,7 +55,8 @@ def test_names_and_groups():
 def test_a_foot_models_own_parameters_belong_to_its_walks_alone():
     with pytest.raises(InputError, match="names no parameter of a walk on the paper foot"):
         select("foot", "paper")
-    assert select("foot") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio"]  # the default
+    assert select("foot") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio",
+                              "patch.radius"]  # the default
     assert select("foot", "toes") == ["mtp.stiffness", "mtp.damping"]
     assert len(select(None, "paper")) == len(PARAMETERS) - 5
     assert len(select(None)) == len(PARAMETERS) - 2

@@ -22,7 +22,8 @@ def _result(positions, forces) -> Result:
                   point_positions=np.asarray(positions, float)[None],
                   point_forces=np.asarray(forces, float)[None], driving_torques=zeros(15),
                   supporting_wrench=zeros(6), landmarks=zeros(3, 3), support_weights=zeros(2),
-                  targets=zeros(21), virtual_torques=zeros(15), virtual_wrench=zeros(6))
+                  targets=zeros(21), virtual_torques=zeros(15), virtual_wrench=zeros(6),
+                  spin_moments=zeros(2))
 
 
 def test_free_moment_by_hand():

@@ -21,7 +21,7 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 36.0  # % of the measured maximum: the default walk reaches 32.5 and 31.9
+LIMIT_REACHED = 33.0  # % of the measured maximum: the default walk reaches 30.0 and 30.8
 
 
 def _walk(walk: gaitsim.Walk):
@@ -72,7 +72,7 @@ def test_default_walk_grf_against_subject01(grf_agreement):
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
-        assert c["pearson_r"] > 0.86, foot  # reached: 0.870 and 0.876
+        assert c["pearson_r"] > 0.88, foot  # reached: 0.893 and 0.897
 
 
 @pytest.mark.xfail(strict=True, reason="the paper's 15 % is not reached yet (docs/walking.md)")
@@ -98,8 +98,8 @@ def test_scaled_subjects_walk_20_s(height, mass):
     """The default walk scaled to the body by dynamic similarity (walking/scaling.py) is not
     the default subject's alone: smaller, larger, lighter and heavier people (scale_subject)
     walk the default pattern 20 s too, as straight as the default walk must (issue 14: from
-    1.50 m 45 kg to 1.95 m 110 kg).  The last search that found the gains had none of them
-    (docs/model.md); 1.50 m 45 kg and 1.95 m 110 kg were in the one before."""
+    1.50 m 45 kg to 1.95 m 110 kg).  The search that found the gains had 1.50 m 45 kg and
+    1.95 m 110 kg in its cost, none of the others (docs/model.md)."""
     result, s = _walk(gaitsim.Walk(height=height, mass=mass))
     assert result.status == "complete", result.message
     assert abs(s["heading_drift_deg"]) < 10.0
@@ -142,8 +142,9 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
-    at 55 %); the heelpad foot's softer heel takes it to 32 %, at least 10 points under it, with
-    the RMSE within 1 % BW of the paper foot's (16.8 / 16.6 against 16.4 / 16.2 % BW)."""
+    at 55 %); the heelpad foot takes it to 30 %, at least 10 points under it, and its RMSE and
+    r are better too (15.5 / 15.5 against 16.4 / 16.2 % BW, 0.893 / 0.897 against 0.884 /
+    0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():
         c = grf_agreement[foot]
@@ -152,7 +153,8 @@ def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, gr
         assert paper["pearson_r"] > 0.88, foot
         assert (c["max_difference_percent_of_max"]
                 < paper["max_difference_percent_of_max"] - 10.0), foot
-        assert c["rmse_percent_bw"] < paper["rmse_percent_bw"] + 1.0, foot
+        assert c["rmse_percent_bw"] < paper["rmse_percent_bw"], foot
+        assert c["pearson_r"] > paper["pearson_r"], foot
 
 
 @pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
@@ -201,13 +203,14 @@ def subject11(trials):
     return pattern, pattern.provenance["stature"]["height_m"], 85.0
 
 
-@pytest.mark.parametrize("foot, rate", [("heelpad", 1.0), ("heelpad", 0.85), ("toes", 1.0),
-                                        ("toes", 0.85)])
+@pytest.mark.parametrize("foot, rate", [("heelpad", 1.0), ("heelpad", 0.85), ("heelpad", 1.15),
+                                        ("toes", 1.0), ("toes", 0.85)])
 def test_subject11s_own_trial_walks_on_its_body(subject11, foot, rate):
     """Another subject's walk (issue 14): subject11's pattern on its own body, with the default
     foot and with the toes foot, 20 s without support as the default walk must; replayed 15 %
-    slower, it still does not fall.  (15 % faster the default foot falls at 1.3 s; the toes
-    foot walks, but 1.14 or 1.16 times as fast it falls: docs/walking.md.)"""
+    slower and (the default foot) faster, it still does not fall.  (The default foot without
+    its sole patches fell at 1.3 s 15 % faster; the toes foot walks 15 % faster, but 1.14 or
+    1.16 times as fast it falls: docs/walking.md.)"""
     pattern, height, mass = subject11
     walk = gaitsim.Walk(pattern=pattern.replayed(rate), height=height, mass=mass, foot=foot)
     result, s = _walk(walk)

@@ -172,7 +172,8 @@ def _stepping(strike_times, end, rate=1000.0):
     return Result(t=t, q=q, qdot=zeros(N_Q), qddot=zeros(N_Q), point_positions=zeros(10, 3),
                   point_forces=zeros(10, 3), driving_torques=zeros(15), supporting_wrench=zeros(6),
                   landmarks=zeros(3, 3), support_weights=weights, targets=zeros(N_Q),
-                  virtual_torques=zeros(15), virtual_wrench=zeros(6), status="fell",
+                  virtual_torques=zeros(15), virtual_wrench=zeros(6), spin_moments=zeros(2),
+                  status="fell",
                   message="fell at t = 5.100 s")
 
 

@@ -53,6 +53,32 @@ class HeelPad:
         return list(asdict(self).values())
 
 
+@dataclass(frozen=True)
+class SolePatches:
+    """The heelpad foot's points as patches of sole.  A point pressed on the ground cannot
+    resist the foot turning about the vertical; a patch of sole can, by its torsional friction.
+    On a rigid foot rolling over its toe alone, or its heel alone, only that resists the swing
+    leg's and the pelvis's yaw (without it the body spins on the foot: docs/model.md).  Each foot
+    gets the moment of spin_moment from its vertical force."""
+
+    radius: float = param(0.025, "m", 0.0, 0.2, "torsion radius r of the sole patches (a "
+                          "uniformly pressed disc of radius a has r = 2a/3); 0: points only, "
+                          "as the paper")
+
+    def __post_init__(self):
+        check(self, "patch.")
+
+    def as_list(self) -> list[float]:
+        return list(asdict(self).values())
+
+
+def spin_moment(omega_z, fz, radius, mu, lambda_):
+    """Mz = -mu (2/pi) arctan(omega_z r / lambda) r Fz: the paper's friction law at the patch
+    rim's sliding speed omega_z r, acting at the arm r (omega_z: the foot's rate of turning about
+    the vertical [rad/s], Fz: its vertical force [N])."""
+    return -friction_coefficient(omega_z * radius, mu, lambda_) * radius * fz
+
+
 def padded_law(law, pad):
     """The law's constants (k, cmax, h, mu, lambda, eps) at a heel point under the pad's
     ratios (k_ratio, cmax_ratio, h_ratio)."""

@@ -72,14 +72,17 @@ class InverseDynamics:
 
     @cached_property
     def with_points(self) -> ca.Function:
-        """(q, qdot, qddot, F (3 x 10) on the contact points) -> tau."""
+        """(q, qdot, qddot, F (3 x 10) on the contact points, each foot's sole-patch moment
+        about the vertical (2)) -> tau."""
         q, qdot, qddot = self._symbols
-        forces = ca.MX.sym("F", 3, N_POINTS)
+        forces, spin = ca.MX.sym("F", 3, N_POINTS), ca.MX.sym("Mz", 2)
         _, _, jac, _ = self.model.contact_kinematics(q, qdot)
         tau = self._rigid(q, qdot, qddot)
         for k in range(N_POINTS):
             tau -= jac[k].T @ forces[:, k]
-        return ca.Function("inverse_points", [q, qdot, qddot, forces], [tau]).expand()
+        for k, row in enumerate(self.model.turning_rows(q)):
+            tau -= row.T * spin[k]
+        return ca.Function("inverse_points", [q, qdot, qddot, forces, spin], [tau]).expand()
 
     @cached_property
     def with_feet(self) -> ca.Function:
@@ -118,7 +121,7 @@ def from_result(result: Result, model: Model, inverse: InverseDynamics | None = 
     supporting wrench (+ push), joints = driving + virtual torques, mtp = passive torques."""
     inverse = inverse or InverseDynamics(model)
     tau = mapped(inverse.with_points, result.q, result.qdot, result.qddot,
-                 np.transpose(result.point_forces, (0, 2, 1)))
+                 np.transpose(result.point_forces, (0, 2, 1)), result.spin_moments)
     return Moments.of(result.t, tau)
 
 

@@ -1,5 +1,6 @@
 """The foot models: the paper's rigid foot, a foot that rolls over its toes, and the paper's
-foot with a softer heel, the default (it validates better against force plates: docs/model.md).
+foot with a softer heel and sole patches, the default (it validates better against force
+plates and walks more patterns: docs/model.md).
 
 ``paper``: the foot is one rigid frustum carrying all five force points (section 2.3).
 
@@ -15,7 +16,9 @@ holds it, and its motion comes from the dynamics.
 ``heelpad``: the paper's rigid foot and five points, with a softer heel: its two heel points
 follow the paper's law with their own k, cmax and h (contact.HeelPad).  A shoe's heel and the
 heel's fat pad are softer than its forefoot, and the paper's rigid heel takes the weight within
-15 ms of touching down, where the force plates show a smooth rise (docs/walking.md).
+15 ms of touching down, where the force plates show a smooth rise (docs/walking.md).  Its points
+are patches of sole, which resist the foot turning about the vertical (contact.SolePatches): a
+rigid foot on its toe point alone resists no turning at all.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ from gaitsim.body.biomod import biomod_text, marker_names
 from gaitsim.body.skeleton import N_Q, coordinates
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, Subject
 from gaitsim.body.toes import HEEL_POINTS
-from gaitsim.contact import padded_law, point_force
+from gaitsim.contact import padded_law, point_force, spin_moment
 from gaitsim.control.driving import driving_torque
 from gaitsim.control.phases import support_weight
 from gaitsim.control.stabilisers import target_offsets
@@ -34,7 +34,9 @@ class Model:
 
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
     (n_q in all); outputs: what the output function stacks (layout.outputs); padded: the
-    contact points under the heelpad foot's pad (none for the other feet).
+    contact points under the heelpad foot's pad (none for the other feet); patched: whether
+    the feet's points are sole patches that resist turning (the heelpad foot's,
+    contact.SolePatches).
     """
 
     def __init__(self, subject: Subject):
@@ -45,6 +47,7 @@ class Model:
         self.outputs = outputs(self.n_q)
         self.marker_names = marker_names()
         self.padded = padded_points(subject.foot_model)
+        self.patched = subject.foot_model == "heelpad"
 
     @cached_property
     def biorbd(self):
@@ -125,7 +128,8 @@ class Model:
         target, dtarget = targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
         forces = contact_forces(pos, vel, b, self.padded)
-        weights, centres = weights_of(foot_fz(forces)), feet_centres(pos)
+        fz_feet = foot_fz(forces)
+        weights, centres = weights_of(fz_feet), feet_centres(pos)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
                                  b["stabilisers"], ca.vertcat(*[c[1] for c in centres]))
         drive = driving_torque(q[6:N_Q], qdot[6:N_Q], target[6:] + offsets, dtarget[6:],
@@ -138,10 +142,37 @@ class Model:
         tau = ca.vertcat(pushed, drive + virtual, self.passive(q, qdot, b))
         for i in range(N_POINTS):
             tau += jac[i].T @ forces[:, i]
+        spin = self.spin_moments(q, qdot, b, fz_feet)
+        if self.patched:
+            for row, moment in zip(self.turning_rows(q), ca.vertsplit(spin)):
+                tau += row.T * moment
         qddot = self.biorbd.ForwardDynamics(q, qdot, tau).to_mx()
         return {"qddot": qddot, "positions": pos, "velocities": vel, "forces": forces,
                 "driving": drive, "support": support, "target": target, "landmarks": landmarks,
-                "weights": weights, "virtual": virtual, "wanted": wanted}
+                "weights": weights, "virtual": virtual, "wanted": wanted, "spin": spin}
+
+    @cached_property
+    def turning_rows_function(self) -> ca.Function:
+        """q -> each foot's (right, left) row (1 x n_q) of d omega_z / d qdot: the foot's rate
+        of turning about the vertical is row @ qdot, and a moment Mz on it is row^T Mz."""
+        q, qdot = ca.MX.sym("q", self.n_q), ca.MX.sym("qdot", self.n_q)
+        names = [self.biorbd.segment(i).name().to_string() for i in range(self.biorbd.nbSegment())]
+        rows = [ca.jacobian(self.biorbd.segmentAngularVelocity(
+            q, qdot, names.index(f"foot_{side}")).to_mx()[2], qdot) for side in ("r", "l")]
+        return ca.Function("turning_rows", [q, qdot], rows)
+
+    def turning_rows(self, q):
+        """turning_rows_function at q (omega is linear in qdot: its rows do not depend on it)."""
+        return self.turning_rows_function(q, ca.DM.zeros(self.n_q))
+
+    def spin_moments(self, q, qdot, b: dict, fz_feet):
+        """Each foot's torsional friction moment about the vertical (2) [N m]: its sole patches'
+        (contact.spin_moment) for the heelpad foot, zero for the feet of points only."""
+        if not self.patched:
+            return ca.MX.zeros(2)
+        _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
+        return ca.vertcat(*[b["contact_on"] * spin_moment(row @ qdot, fz, b["patch"], mu, lambda_)
+                            for row, fz in zip(self.turning_rows(q), ca.vertsplit(fz_feet))])
 
     def passive(self, q, qdot, b: dict):
         """The toes' passive MTP torques (none for the paper foot)."""

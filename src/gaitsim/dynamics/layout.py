@@ -25,7 +25,8 @@ def outputs(n_q: int) -> tuple[tuple[str, tuple[int, ...]], ...]:
     shape (column-major inside the stack).  ``target`` holds the pattern's 21 coordinates."""
     return (("qddot", (n_q,)), ("positions", (3, N_POINTS)), ("forces", (3, N_POINTS)),
             ("driving", (15,)), ("support", (6,)), ("landmarks", (3, N_LANDMARKS)),
-            ("weights", (2,)), ("target", (N_Q,)), ("virtual", (15,)), ("wanted", (6,)))
+            ("weights", (2,)), ("target", (N_Q,)), ("virtual", (15,)), ("wanted", (6,)),
+            ("spin", (2,)))
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,7 @@ class Layout:
     blocks: tuple[tuple[str, int], ...] = (
         ("contact", 6), ("contact_on", 1), ("kappa", 15), ("nu", 15),
         ("psi", 6), ("eta", 6), ("support_on", 6), ("virtual_on", 6), ("lever", 1),
-        ("stabilisers", N_GAINS), ("push", 3), ("mtp", 2), ("heel", 3),
+        ("stabilisers", N_GAINS), ("push", 3), ("mtp", 2), ("heel", 3), ("patch", 1),
         ("t0", 1), ("period", 1), ("pattern", N_Q * (2 + 2 * N_HARMONICS_MAX)),
     )
 

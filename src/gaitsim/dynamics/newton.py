@@ -6,7 +6,7 @@ import casadi as ca
 
 from gaitsim.body.skeleton import N_Q
 from gaitsim.body.subject import N_POINTS
-from gaitsim.contact import point_force
+from gaitsim.contact import point_force, spin_moment
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.virtual import leg_shares
 from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, point_law, targets,
@@ -79,6 +79,10 @@ def _newton_parts(model: Model, t, x, p):
         fz_by_q[foot] += by_position[2, :] @ jac[i]
         fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
     fz_feet = foot_fz(contact_forces(pos, vel, b, model.padded))
+    if model.patched:
+        for k, (row, by_rate, by_force) in enumerate(_spin_slopes(model, q, qdot, p, fz_feet)):
+            stiffness += row.T @ (by_force * fz_by_q[k])
+            damping += row.T @ (by_rate * row + by_force * fz_by_qdot[k])
     maps = _leg_maps(model, q, qdot, pos, jac)
     s = trunk_between_feet(q, pos)
     shares = leg_shares(weights_of(fz_feet), s, b["lever"])
@@ -96,6 +100,20 @@ def _newton_parts(model: Model, t, x, p):
     stiffness[6:N_Q, :] += handover @ ca.vertcat(*fz_by_q)
     damping[6:N_Q, :] += handover @ ca.vertcat(*fz_by_qdot)
     return [model.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
+
+
+def _spin_slopes(model: Model, q, qdot, p, fz_feet):
+    """Each foot's turning row (Model.turning_rows) and the slopes of its sole patches' moment
+    (contact.SolePatches) in the foot's turning rate (the stiff one) and in its vertical
+    force."""
+    rate, fz = ca.MX.sym("omega_z"), ca.MX.sym("fz")
+    b = LAYOUT.split(p)
+    _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
+    moment = b["contact_on"] * spin_moment(rate, fz, b["patch"], mu, lambda_)
+    slopes = ca.Function("spin_slopes", [rate, fz, p],
+                         [ca.jacobian(moment, rate), ca.jacobian(moment, fz)])
+    return [(row, *slopes(row @ qdot, fz_feet[k], p))
+            for k, row in enumerate(model.turning_rows(q))]
 
 
 def _leg_maps(model: Model, q, qdot, pos, jac):

@@ -19,6 +19,7 @@ from gaitsim.body.skeleton import (ROOT_COORDINATES, SIDES, TRUNK_REVOLUTE, Revo
                                    leg_revolutes, mtp_revolute)
 from gaitsim.body.subject import CONTACT_POINTS, Subject
 from gaitsim.body.toes import TOE_POINTS, foot_parts
+from gaitsim.contact import SolePatches
 
 SPHERE_RADIUS = 0.005  # m, the contact spheres (contact=True)
 FRICTION = 0.45  # sliding friction of the contact spheres and the ground
@@ -101,8 +102,17 @@ def _sites(subject: Subject, side: str, points, origin, contact: bool) -> list[s
         if contact:
             out.append(f'<geom name="{point}_{side}_sphere" type="sphere" pos="{pos}" '
                        f'size="{_v([SPHERE_RADIUS])}" contype="1" conaffinity="0" '
-                       f'friction="{_v([FRICTION])}"/>')
+                       f'{_friction(subject)}/>')
     return out
+
+
+def _friction(subject: Subject) -> str:
+    """The spheres' friction: sliding, and for the heelpad foot's sole patches torsional too
+    (MuJoCo's condim 4, its coefficient mu r, contact.SolePatches)."""
+    if subject.foot_model != "heelpad":
+        return f'friction="{_v([FRICTION])}"'
+    torsion = round(FRICTION * SolePatches().radius, 9)
+    return f'condim="4" friction="{_v([FRICTION, torsion, 1e-4])}"'
 
 
 def _body(name: str, pos, content: list[str], children: list[list[str]] = ()) -> list[str]:

@@ -68,6 +68,7 @@ class Result:
     targets: np.ndarray          # (n, 21): the gait pattern's coordinates at each sample
     virtual_torques: np.ndarray  # (n, 15): the virtual support's share of the joint torques
     virtual_wrench: np.ndarray   # (n, 6): the wrench the legs are asked to produce
+    spin_moments: np.ndarray     # (n, 2): each foot's sole-patch moment about the vertical
     status: str = "complete"     # complete | failed | interrupted | fell
     message: str = ""
     solver_stats: dict = field(default_factory=dict)
@@ -108,14 +109,16 @@ class Result:
     @property
     def free_moment(self) -> np.ndarray:
         """Each foot's free moment [N m] (n, 2): the vertical moment of its contact forces about
-        the vertical through its centre of pressure, sum((x_i - x_c) Fy_i - (y_i - y_c) Fx_i);
-        0 while the foot has no centre of pressure.  With the centre of pressure it makes the
-        foot's wrench: force, point and a moment about the vertical alone."""
+        the vertical through its centre of pressure, sum((x_i - x_c) Fy_i - (y_i - y_c) Fx_i),
+        and of its sole patches (spin_moments); 0 while the foot has no centre of pressure.
+        With the centre of pressure it makes the foot's wrench: force, point and a moment
+        about the vertical alone."""
         p = self.point_positions.reshape(len(self.t), 2, 5, 3)
         f = self.point_forces.reshape(len(self.t), 2, 5, 3)
         cop = np.nan_to_num(self.cop)
         arm = p[..., :2] - cop[:, :, None, :]
         moment = (arm[..., 0] * f[..., 1] - arm[..., 1] * f[..., 0]).sum(axis=2)
+        moment += self.spin_moments
         moment[np.isnan(self.cop[..., 0])] = 0.0
         return moment
 
@@ -137,7 +140,8 @@ class Result:
                    driving_torques=out["driving"], supporting_wrench=out["support"],
                    landmarks=out["landmarks"], support_weights=out["weights"],
                    targets=out["target"], virtual_torques=out["virtual"],
-                   virtual_wrench=out["wanted"], parameters=parameters, **run)
+                   virtual_wrench=out["wanted"], spin_moments=out["spin"],
+                   parameters=parameters, **run)
 
     @classmethod
     def joined(cls, parts: list["Result"], **run) -> "Result":
@@ -149,4 +153,4 @@ class Result:
 
 SAMPLED = ("t", "q", "qdot", "qddot", "point_positions", "point_forces", "driving_torques",
            "supporting_wrench", "landmarks", "support_weights", "targets", "virtual_torques",
-           "virtual_wrench")
+           "virtual_wrench", "spin_moments")
