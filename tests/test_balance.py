@@ -25,7 +25,9 @@ def ground_only(compiled):
 
 
 def test_momentum_law_matches_the_contact_forces(compiled, ground_only):
-    """m (a_c + g) = sum F_i and dH_c/dt = sum (p_i - c) x F_i at every sample."""
+    """m (a_c + g) = sum F_i and dH_c/dt = sum (p_i - c) x F_i + Mz at every sample, Mz the
+    feet's sole-patch moments about the vertical (the heelpad foot's, contact.SolePatches),
+    which do act here."""
     r = ground_only
     mass = compiled.model.subject.segment_mass
     com, acc, h_rate, points = (np.array(v) for v in momentum_function(compiled.model).map(
@@ -34,6 +36,8 @@ def test_momentum_law_matches_the_contact_forces(compiled, ground_only):
     assert np.abs(mass * (acc + [[0.0], [0.0], [GRAVITY]]) - forces).max() < 1e-6 * mass * GRAVITY
     arms = r.point_positions - com.T[:, None, :]
     moments = np.cross(arms, r.point_forces).sum(axis=1).T
+    moments[2] += r.spin_moments.sum(axis=1)
+    assert np.abs(r.spin_moments).max() > 1.0  # N m
     assert np.abs(h_rate - moments).max() < 1e-6 * mass * GRAVITY
     assert np.allclose(points.reshape(3, len(r.t), -1).transpose(1, 2, 0), r.point_positions,
                        atol=1e-12)

@@ -108,12 +108,13 @@ def test_scaled_subjects_walk_20_s(height, mass):
 
 @pytest.mark.parametrize("direction, phase", [
     (d, p) for d in ("forward", "backward") for p in (0.0, 0.25, 0.5, 0.75)]
-    + [("left", 0.25), ("left", 0.75), ("right", 0.25), ("right", 0.5), ("right", 0.75)])
+    + [("left", 0.0), ("left", 0.25), ("left", 0.75), ("right", 0.25), ("right", 0.5),
+       ("right", 0.75)])
 def test_default_walk_survives_pushes_of_15_n_s(nominal, direction, phase):
-    """Issue 14's pushes (150 N for 0.1 s) in the 13 of its 16 cells that the default walk
+    """Issue 14's pushes (150 N for 0.1 s) in the 14 of its 16 cells that the default walk
     survives (docs/walking.md, 'Pushes'); the paper foot falls after backward ones at heel
-    strike.  Three sideways pushes at heel strike (left at 0 and 50 %, right at 0 %) are still
-    lost."""
+    strike.  Two sideways pushes at heel strike (left at 50 %, right at 0 %) are still lost
+    (13.1 N s survived)."""
     push = stride_push(nominal.pattern.period, 15.0, direction, phase, 0.1)
     result = nominal.run(8.0, pushes=(push,))
     assert result.status == "complete", result.message
