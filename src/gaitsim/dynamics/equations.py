@@ -142,10 +142,10 @@ class Model:
         tau = ca.vertcat(pushed, drive + virtual, self.passive(q, qdot, b))
         for i in range(N_POINTS):
             tau += jac[i].T @ forces[:, i]
-        spin = self.spin_moments(q, qdot, b, fz_feet)
-        if self.patched:
-            for row, moment in zip(self.turning_rows(q), ca.vertsplit(spin)):
-                tau += row.T * moment
+        rows = self.turning_rows(q) if self.patched else []
+        spin = self.spin_moments(qdot, b, fz_feet, rows)
+        for row, moment in zip(rows, ca.vertsplit(spin)):
+            tau += row.T * moment
         qddot = self.biorbd.ForwardDynamics(q, qdot, tau).to_mx()
         return {"qddot": qddot, "positions": pos, "velocities": vel, "forces": forces,
                 "driving": drive, "support": support, "target": target, "landmarks": landmarks,
@@ -165,14 +165,16 @@ class Model:
         """turning_rows_function at q (omega is linear in qdot: its rows do not depend on it)."""
         return self.turning_rows_function(q, ca.DM.zeros(self.n_q))
 
-    def spin_moments(self, q, qdot, b: dict, fz_feet):
-        """Each foot's torsional friction moment about the vertical (2) [N m]: its sole patches'
-        (contact.spin_moment) for the heelpad foot, zero for the feet of points only."""
-        if not self.patched:
+    @staticmethod
+    def spin_moments(qdot, b: dict, fz_feet, rows):
+        """Each foot's torsional friction moment about the vertical (2) [N m] from its turning
+        row (turning_rows): its sole patches' (contact.spin_moment) for the heelpad foot, zero
+        for the feet of points only (no rows)."""
+        if not rows:
             return ca.MX.zeros(2)
         _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
         return ca.vertcat(*[b["contact_on"] * spin_moment(row @ qdot, fz, b["patch"], mu, lambda_)
-                            for row, fz in zip(self.turning_rows(q), ca.vertsplit(fz_feet))])
+                            for row, fz in zip(rows, ca.vertsplit(fz_feet))])
 
     def passive(self, q, qdot, b: dict):
         """The toes' passive MTP torques (none for the paper foot)."""
