@@ -37,9 +37,9 @@ class Engine:
             mujoco.mj_applyFT(mj, data, result.point_forces[i, k], np.zeros(3),
                               result.point_positions[i, k], mj.site_bodyid[site],
                               data.qfrc_applied)
-        for k, site in enumerate(self.sites[:N_POINTS:N_POINTS // 2]):  # each foot's first point
+        for k, first in enumerate((0, N_POINTS // 2)):  # on each foot's body
             mujoco.mj_applyFT(mj, data, np.zeros(3), [0.0, 0.0, result.spin_moments[i, k]],
-                              result.point_positions[i, 5 * k], mj.site_bodyid[site],
+                              result.point_positions[i, first], mj.site_bodyid[self.sites[first]],
                               data.qfrc_applied)
         mujoco.mj_forward(mj, data)
         return data.qacc[order].copy()

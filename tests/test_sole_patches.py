@@ -9,6 +9,7 @@ import pytest
 
 from gaitsim.body.skeleton import N_Q, index
 from gaitsim.body.subject import load_subject, with_foot
+from gaitsim.common.errors import InputError
 from gaitsim.contact import ContactParameters, SolePatches, spin_moment
 from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
@@ -49,7 +50,7 @@ def test_the_patches_only_take_energy():
 
 def test_radius_is_a_bounded_parameter():
     assert SolePatches().radius == 0.025
-    with pytest.raises(Exception, match="patch.radius"):
+    with pytest.raises(InputError, match="patch.radius"):
         SolePatches(radius=-0.01)
 
 

@@ -55,7 +55,7 @@ class InverseDynamics:
     def __init__(self, model: Model):
         self.model = model
         self.n_q = model.n_q
-        self.foot_segments = [_segment_index(model, f"foot_{s}") for s in FEET]
+        self.foot_segments = [model.segment_index(f"foot_{s}") for s in FEET]
 
     @cached_property
     def _symbols(self):
@@ -99,11 +99,6 @@ class InverseDynamics:
             power += ca.dot(v_cop, force[:, k]) + omega[2] * free[k]
         tau = self._rigid(q, qdot, qddot) - ca.gradient(power, qdot)
         return ca.Function("inverse_feet", [q, qdot, qddot, force, cop, free], [tau]).expand()
-
-
-def _segment_index(model: Model, name: str) -> int:
-    names = [model.biorbd.segment(i).name().to_string() for i in range(model.biorbd.nbSegment())]
-    return names.index(name)
 
 
 def mapped(f: ca.Function, *samples: np.ndarray) -> np.ndarray:

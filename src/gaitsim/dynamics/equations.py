@@ -64,6 +64,11 @@ class Model:
         assert model.nbMarkers() == N_POINTS + N_LANDMARKS
         return model
 
+    def segment_index(self, name: str) -> int:
+        """The biorbd index of the segment called name."""
+        return [self.biorbd.segment(i).name().to_string()
+                for i in range(self.biorbd.nbSegment())].index(name)
+
     def full_pose(self, q):
         """A pattern's pose (21, CasADi) as this model's q: the toes at rest (MTP angle 0)."""
         return ca.vertcat(q, ca.DM.zeros(self.n_q - N_Q)) if self.n_q > N_Q else q
@@ -93,8 +98,7 @@ class Model:
         force, moment = ca.MX.sym("F", 3), ca.MX.sym("M", 3)
         anchors = ca.MX.sym("anchors", 3, 2)
         jacobians = [ca.MX.sym(f"J_{side}", 3, self.n_q) for side in ("r", "l")]
-        names = [self.biorbd.segment(i).name().to_string() for i in range(self.biorbd.nbSegment())]
-        omega = {n: self.biorbd.segmentAngularVelocity(q, qdot, names.index(n)).to_mx()
+        omega = {n: self.biorbd.segmentAngularVelocity(q, qdot, self.segment_index(n)).to_mx()
                  for n in ("lower_trunk", "foot_r", "foot_l")}
         out = []
         for k, side in enumerate(("r", "l")):
@@ -156,9 +160,8 @@ class Model:
         """q -> each foot's (right, left) row (1 x n_q) of d omega_z / d qdot: the foot's rate
         of turning about the vertical is row @ qdot, and a moment Mz on it is row^T Mz."""
         q, qdot = ca.MX.sym("q", self.n_q), ca.MX.sym("qdot", self.n_q)
-        names = [self.biorbd.segment(i).name().to_string() for i in range(self.biorbd.nbSegment())]
         rows = [ca.jacobian(self.biorbd.segmentAngularVelocity(
-            q, qdot, names.index(f"foot_{side}")).to_mx()[2], qdot) for side in ("r", "l")]
+            q, qdot, self.segment_index(f"foot_{side}")).to_mx()[2], qdot) for side in ("r", "l")]
         return ca.Function("turning_rows", [q, qdot], rows)
 
     def turning_rows(self, q):
@@ -168,12 +171,11 @@ class Model:
     @staticmethod
     def spin_moments(qdot, b: dict, fz_feet, rows):
         """Each foot's torsional friction moment about the vertical (2) [N m] from its turning
-        row (turning_rows): its sole patches' (contact.spin_moment) for the heelpad foot, zero
-        for the feet of points only (no rows)."""
+        row (turning_rows): its sole patches' (patch_moment) for the heelpad foot, zero for the
+        feet of points only (no rows)."""
         if not rows:
             return ca.MX.zeros(2)
-        _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
-        return ca.vertcat(*[b["contact_on"] * spin_moment(row @ qdot, fz, b["patch"], mu, lambda_)
+        return ca.vertcat(*[patch_moment(row @ qdot, fz, b)
                             for row, fz in zip(rows, ca.vertsplit(fz_feet))])
 
     def passive(self, q, qdot, b: dict):
@@ -241,6 +243,13 @@ def point_law(b: dict, padded: bool) -> list:
     """The contact law's constants at a point: under the heel pad's ratios if padded."""
     law = ca.vertsplit(b["contact"])
     return padded_law(law, ca.vertsplit(b["heel"])) if padded else law
+
+
+def patch_moment(omega_z, fz, b: dict):
+    """A foot's sole-patch moment about the vertical (contact.spin_moment) at its turning rate
+    omega_z and vertical force fz, from the split parameter vector b."""
+    _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
+    return b["contact_on"] * spin_moment(omega_z, fz, b["patch"], mu, lambda_)
 
 
 def contact_forces(pos, vel, b: dict, padded: tuple[int, ...]):

@@ -6,11 +6,11 @@ import casadi as ca
 
 from gaitsim.body.skeleton import N_Q
 from gaitsim.body.subject import N_POINTS
-from gaitsim.contact import point_force, spin_moment
+from gaitsim.contact import point_force
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.virtual import leg_shares
-from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, point_law, targets,
-                                        trunk_between_feet, weights_of)
+from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, patch_moment, point_law,
+                                        targets, trunk_between_feet, weights_of)
 from gaitsim.dynamics.layout import LAYOUT
 
 
@@ -107,9 +107,7 @@ def _spin_slopes(model: Model, q, qdot, p, fz_feet):
     (contact.SolePatches) in the foot's turning rate (the stiff one) and in its vertical
     force."""
     rate, fz = ca.MX.sym("omega_z"), ca.MX.sym("fz")
-    b = LAYOUT.split(p)
-    _, _, _, mu, lambda_, _ = ca.vertsplit(b["contact"])
-    moment = b["contact_on"] * spin_moment(rate, fz, b["patch"], mu, lambda_)
+    moment = patch_moment(rate, fz, LAYOUT.split(p))
     slopes = ca.Function("spin_slopes", [rate, fz, p],
                          [ca.jacobian(moment, rate), ca.jacobian(moment, fz)])
     return [(row, *slopes(row @ qdot, fz_feet[k], p))

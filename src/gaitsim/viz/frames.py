@@ -28,11 +28,10 @@ ARROW_PER_BW = 0.6  # m of arrow per body weight
 @lru_cache(maxsize=4)
 def _axes_function(model: Model) -> ca.Function:
     """q (n_q) -> the world positions (3 x 2 per frustum) of every frustum's axis ends."""
-    names = [model.biorbd.segment(i).name().to_string() for i in range(model.biorbd.nbSegment())]
     sym = ca.MX.sym("q", model.n_q)
     ends = []
     for f in outline(model.subject):
-        rt = model.biorbd.globalJCS(sym, names.index(f.segment)).to_mx()
+        rt = model.biorbd.globalJCS(sym, model.segment_index(f.segment)).to_mx()
         ends += [rt[:3, :3] @ ca.DM(point) + rt[:3, 3] for point in f.ends]
     return ca.Function("axes", [sym], [ca.horzcat(*ends)]).expand()
 
