@@ -108,6 +108,26 @@ def test_the_measured_stance_fraction_is_subject01s(trials):
     assert fractions == pytest.approx([0.638, 0.638], abs=0.01)  # README: stance ~64 %
 
 
+def test_a_toe_tap_is_no_stance_of_its_own():
+    """A contact 13 ms after the foot left the ground (a toe bouncing after toe-off, as a softer
+    toe can) belongs to the stance before it; a swing of MIN_SWING or more ends the stance."""
+    from gaitsim.analysis.gait import MIN_SWING
+    from gaitsim.analysis.validation import windows
+    t = np.round(np.arange(0.0, 3.0, 1e-3), 6)
+    spans = [(0.1, 0.8), (0.813, 0.826), (1.3, 2.0), (2.01 + MIN_SWING, 2.2), (2.9, 3.5)]
+    fz = np.zeros_like(t)
+    for a, b in spans:
+        fz[(t >= a) & (t < b)] = 500.0
+    found = lambda skip=-np.inf: np.array(windows(t, fz, skip))
+    later = 2.01 + MIN_SWING
+    np.testing.assert_allclose(found(), [(0.1, 0.826), (1.3, 2.0), (later, 2.2)], atol=1e-9)
+    np.testing.assert_allclose(found(0.5), [(1.3, 2.0), (later, 2.2)], atol=1e-9)
+    fz[t >= 2.8] = 0.0
+    fz[(t >= 2.21) & (t < 2.25)] = 500.0  # a tap, then the data ends within a contact
+    fz[t >= 2.26] = 500.0
+    np.testing.assert_allclose(found(), [(0.1, 0.826), (1.3, 2.0)], atol=1e-9)
+
+
 def test_a_walk_compared_with_itself_agrees_exactly(trials):
     plates = read_force_plates(trials / PLATES)
     forces = {f: plates.forces[f] for f in "rl"}

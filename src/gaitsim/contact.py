@@ -39,18 +39,33 @@ class ContactParameters:
 class HeelPad:
     """The heelpad foot's heel: its two heel points follow the same law with k, cmax and h
     scaled by these ratios, a softer pad that spreads the strike over a deeper penetration.
-    The other points, and every point of the other feet, keep the law's own constants; as
+    The metatarsal points, and every point of the other feet, keep the law's own constants; as
     ratios, the pad follows any change of k, cmax and h."""
 
-    k_ratio: float = param(1.0, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
-    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
-    h_ratio: float = param(2.0, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+    k_ratio: float = param(0.8, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.35, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(3.0, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "heel.")
 
     def as_list(self) -> list[float]:
         return list(asdict(self).values())
+
+
+@dataclass(frozen=True)
+class ToePad(HeelPad):
+    """The heelpad foot's toe point, under a pad of its own (the toes' pulp, a shoe's toe box):
+    the same law with k, cmax and h scaled by these ratios.  Its damping ramps over a deeper
+    penetration, so that the trailing toe, rising fast as it lets go, keeps its load while it
+    is deep instead of the damping cancelling the spring at once (docs/walking.md)."""
+
+    k_ratio: float = param(1.0, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
+    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
+    h_ratio: float = param(4.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
+
+    def __post_init__(self):
+        check(self, "toe.")
 
 
 @dataclass(frozen=True)
@@ -80,7 +95,7 @@ def spin_moment(omega_z, fz, radius, mu, lambda_):
 
 
 def padded_law(law, pad):
-    """The law's constants (k, cmax, h, mu, lambda, eps) at a heel point under the pad's
+    """The law's constants (k, cmax, h, mu, lambda, eps) at a point under a pad with the
     ratios (k_ratio, cmax_ratio, h_ratio)."""
     k, cmax, h, *rest = law
     return [k * pad[0], cmax * pad[1], h * pad[2], *rest]

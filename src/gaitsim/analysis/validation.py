@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gaitsim.analysis.gait import MIN_SWING
 from gaitsim.patterns.forceplates import CONTACT_THRESHOLD
 
 # The force plates validated against by default: subject01's, shipped (data/trials/README.md).
@@ -29,16 +30,26 @@ COMPONENTS = {"vertical": 2, "fore_aft": 0, "medio_lateral": 1}  # index in (x, 
 
 
 def windows(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> list:
-    """(start, end) times of every complete stance starting after skip_before."""
+    """(start, end) times of every complete stance starting after skip_before.  A foot off the
+    ground for less than MIN_SWING only tapped it (a toe bouncing after toe-off, say): its
+    stance goes on through the tap, as the walk summary's strides do."""
     loaded = fz > CONTACT_THRESHOLD
     change = np.flatnonzero(loaded[1:] != loaded[:-1]) + 1
     on, off = change[loaded[change]], change[~loaded[change]]
-    out = []
+    spans = []
     for start in on:
         later = off[off > start]
-        if later.size and t[start] >= skip_before:
-            out.append((float(t[start]), float(t[later[0]])))
-    return out
+        tap = bool(spans) and t[start] - spans[-1][1] < MIN_SWING
+        if not later.size:  # the data ends in this contact: the stance it belongs to with it
+            if tap:
+                spans.pop()
+            break
+        end = float(t[later[0]])
+        if tap:
+            spans[-1] = (spans[-1][0], end)
+        else:
+            spans.append((float(t[start]), end))
+    return [(a, b) for a, b in spans if a >= skip_before]
 
 
 def stance_starts(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> np.ndarray:

@@ -17,7 +17,7 @@ import casadi as ca
 from gaitsim.body.biomod import biomod_text, marker_names
 from gaitsim.body.skeleton import N_Q, coordinates
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, Subject
-from gaitsim.body.toes import HEEL_POINTS
+from gaitsim.body.toes import HEEL_POINTS, TOE_POINTS
 from gaitsim.contact import padded_law, point_force, spin_moment
 from gaitsim.control.driving import driving_torque
 from gaitsim.control.phases import support_weight
@@ -33,8 +33,9 @@ class Model:
     """A subject's multibody model and its symbolic pieces.
 
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
-    (n_q in all); outputs: what the output function stacks (layout.outputs); padded: the
-    contact points under the heelpad foot's pad (none for the other feet); patched: whether
+    (n_q in all); outputs: what the output function stacks (layout.outputs); pads: the
+    contact points under the heelpad foot's pads, each with its pad's name in p ("heel",
+    "toe"; none for the other feet); patched: whether
     the feet's points are sole patches that resist turning (the heelpad foot's,
     contact.SolePatches).
     """
@@ -46,7 +47,7 @@ class Model:
         self.n_q = len(self.coordinates)
         self.outputs = outputs(self.n_q)
         self.marker_names = marker_names()
-        self.padded = padded_points(subject.foot_model)
+        self.pads = pads(subject.foot_model)
         self.patched = subject.foot_model == "heelpad"
 
     @cached_property
@@ -131,7 +132,7 @@ class Model:
         b = LAYOUT.split(p)
         target, dtarget = targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
-        forces = contact_forces(pos, vel, b, self.padded)
+        forces = contact_forces(pos, vel, b, self.pads)
         fz_feet = foot_fz(forces)
         weights, centres = weights_of(fz_feet), feet_centres(pos)
         offsets = target_offsets(q, target[:6] - q[:6], dtarget[:6] - qdot[:6], weights,
@@ -229,20 +230,20 @@ class Model:
                            ["kinetic", "potential", "linear", "angular"])
 
 
-def padded_points(foot_model: str) -> tuple[int, ...]:
-    """The contact points (of both feet's N_POINTS) under a heel pad: the heelpad foot's heel
-    points, none for the other feet."""
+def pads(foot_model: str) -> dict[int, str]:
+    """The contact points (of both feet's N_POINTS) under a pad, each with its pad's name in p:
+    the heelpad foot's heel points ("heel") and toe point ("toe"), none for the other feet."""
     if foot_model != "heelpad":
-        return ()
+        return {}
     per_foot = len(CONTACT_POINTS)
-    return tuple(side * per_foot + CONTACT_POINTS.index(name)
-                 for side in (0, 1) for name in HEEL_POINTS)
+    return {side * per_foot + CONTACT_POINTS.index(name): pad for side in (0, 1)
+            for pad, names in (("heel", HEEL_POINTS), ("toe", TOE_POINTS)) for name in names}
 
 
-def point_law(b: dict, padded: bool) -> list:
-    """The contact law's constants at a point: under the heel pad's ratios if padded."""
+def point_law(b: dict, pad: str | None) -> list:
+    """The contact law's constants at a point: under the named pad's ratios, if any."""
     law = ca.vertsplit(b["contact"])
-    return padded_law(law, ca.vertsplit(b["heel"])) if padded else law
+    return padded_law(law, ca.vertsplit(b[pad])) if pad else law
 
 
 def patch_moment(omega_z, fz, b: dict):
@@ -252,11 +253,11 @@ def patch_moment(omega_z, fz, b: dict):
     return b["contact_on"] * spin_moment(omega_z, fz, b["patch"], mu, lambda_)
 
 
-def contact_forces(pos, vel, b: dict, padded: tuple[int, ...]):
+def contact_forces(pos, vel, b: dict, pads: dict[int, str]):
     """The ground's force (3 x 10) on each contact point, from the split parameter vector b
-    (padded: the points under a heel pad)."""
+    (pads: the points under a pad, Model.pads)."""
     return ca.horzcat(*[b["contact_on"] * point_force(pos[:, i], vel[:, i],
-                                                      *point_law(b, i in padded))
+                                                      *point_law(b, pads.get(i)))
                         for i in range(N_POINTS)])
 
 

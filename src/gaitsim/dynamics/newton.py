@@ -61,24 +61,24 @@ def _newton_parts(model: Model, t, x, p):
     b = LAYOUT.split(p)
     pos, vel, jac, _ = model.contact_kinematics(q, qdot)
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
-    slopes = {}  # by whether the point is under the heel pad
-    for padded in (False, True):
-        force = b["contact_on"] * point_force(d, v, *point_law(b, padded))
-        slopes[padded] = ca.Function("slopes_heel" if padded else "slopes", [d, v, p],
-                                     [ca.jacobian(force, d), ca.jacobian(force, v)])
+    slopes = {}  # by the pad the point is under (None: none)
+    for pad in (None, "heel", "toe"):
+        force = b["contact_on"] * point_force(d, v, *point_law(b, pad))
+        slopes[pad] = ca.Function(f"slopes_{pad or 'law'}", [d, v, p],
+                                  [ca.jacobian(force, d), ca.jacobian(force, v)])
     toes = n - N_Q
     mtp_k, mtp_d = (ca.repmat(v, toes, 1) for v in ca.vertsplit(b["mtp"]))
     stiffness = -ca.diag(ca.vertcat(b["psi"] * b["support_on"], b["kappa"], mtp_k))
     damping = -ca.diag(ca.vertcat(b["eta"] * b["support_on"], b["nu"], mtp_d))
     fz_by_q, fz_by_qdot = [ca.MX(1, n), ca.MX(1, n)], [ca.MX(1, n), ca.MX(1, n)]
     for i in range(N_POINTS):
-        by_position, by_velocity = slopes[i in model.padded](pos[:, i], vel[:, i], p)
+        by_position, by_velocity = slopes[model.pads.get(i)](pos[:, i], vel[:, i], p)
         stiffness += jac[i].T @ by_position @ jac[i]
         damping += jac[i].T @ by_velocity @ jac[i]
         foot = i // (N_POINTS // 2)
         fz_by_q[foot] += by_position[2, :] @ jac[i]
         fz_by_qdot[foot] += by_velocity[2, :] @ jac[i]
-    fz_feet = foot_fz(contact_forces(pos, vel, b, model.padded))
+    fz_feet = foot_fz(contact_forces(pos, vel, b, model.pads))
     if model.patched:
         for k, (row, by_rate, by_force) in enumerate(_spin_slopes(model, q, qdot, p, fz_feet)):
             stiffness += row.T @ (by_force * fz_by_q[k])
