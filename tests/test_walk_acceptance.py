@@ -21,7 +21,7 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 33.0  # % of the measured maximum: the default walk reaches 30.0 and 30.8
+LIMIT_REACHED = 28.0  # % of the measured maximum: the default walk reaches 23.9 and 26.3
 
 
 def _walk(walk: gaitsim.Walk):
@@ -68,11 +68,15 @@ def grf_agreement(default_walk, nominal) -> dict:
 
 def test_default_walk_grf_against_subject01(grf_agreement):
     """A guard on what was reached (docs/walking.md, 'Against measured force plates'): the
-    largest difference over the normalised stance, per foot, and the shape."""
+    largest difference over the normalised stance, per foot, and the shape; issue 13's
+    fore-aft r above 0.9 and stance within 2 points of the measured fraction, both met."""
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
-        assert c["pearson_r"] > 0.88, foot  # reached: 0.893 and 0.897
+        assert c["pearson_r"] > 0.91, foot  # reached: 0.917 and 0.916
+        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.918 and 0.921
+        fraction = c["stance_fraction"]
+        assert abs(fraction["simulated"] - fraction["measured"]) < 0.02, foot
 
 
 @pytest.mark.xfail(strict=True, reason="the paper's 15 % is not reached yet (docs/walking.md)")
@@ -107,14 +111,11 @@ def test_scaled_subjects_walk_20_s(height, mass):
 
 
 @pytest.mark.parametrize("direction, phase", [
-    (d, p) for d in ("forward", "backward") for p in (0.0, 0.25, 0.5, 0.75)]
-    + [("left", 0.0), ("left", 0.25), ("left", 0.75), ("right", 0.25), ("right", 0.5),
-       ("right", 0.75)])
+    (d, p) for d in ("forward", "backward", "left", "right") for p in (0.0, 0.25, 0.5, 0.75)])
 def test_default_walk_survives_pushes_of_15_n_s(nominal, direction, phase):
-    """Issue 14's pushes (150 N for 0.1 s) in the 14 of its 16 cells that the default walk
-    survives (docs/walking.md, 'Pushes'); the paper foot falls after backward ones at heel
-    strike.  Two sideways pushes at heel strike (left at 50 %, right at 0 %) are still lost
-    (13.1 N s survived)."""
+    """Issue 14's pushes (150 N for 0.1 s) in all of its 16 cells (docs/walking.md, 'Pushes');
+    the paper foot falls after backward ones at heel strike.  The two sideways pushes at heel
+    strike (left at 50 %, right at 0 %) are the weakest: 15.9 N s fells them."""
     push = stride_push(nominal.pattern.period, 15.0, direction, phase, 0.1)
     result = nominal.run(8.0, pushes=(push,))
     assert result.status == "complete", result.message
@@ -143,8 +144,8 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
-    at 55 %); the heelpad foot takes it to 30 %, at least 10 points under it, and its RMSE and
-    r are better too (15.5 / 15.5 against 16.4 / 16.2 % BW, 0.893 / 0.897 against 0.884 /
+    at 55 %); the heelpad foot takes it to 24-26 %, at least 20 points under it, and its RMSE
+    and r are better too (12.5 / 12.5 against 16.4 / 16.2 % BW, 0.917 / 0.916 against 0.884 /
     0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():
@@ -153,7 +154,7 @@ def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, gr
         assert paper["max_difference_percent_of_max"] < 55.0, foot
         assert paper["pearson_r"] > 0.88, foot
         assert (c["max_difference_percent_of_max"]
-                < paper["max_difference_percent_of_max"] - 10.0), foot
+                < paper["max_difference_percent_of_max"] - 20.0), foot
         assert c["rmse_percent_bw"] < paper["rmse_percent_bw"], foot
         assert c["pearson_r"] > paper["pearson_r"], foot
 
