@@ -35,8 +35,15 @@ class ContactParameters:
         return list(asdict(self).values())
 
 
+class _Ratios:
+    """A pad's ratios (k_ratio, cmax_ratio, h_ratio) as the parameter vector holds them."""
+
+    def as_list(self) -> list[float]:
+        return list(asdict(self).values())
+
+
 @dataclass(frozen=True)
-class HeelPad:
+class HeelPad(_Ratios):
     """The heelpad foot's heel: its two heel points follow the same law with k, cmax and h
     scaled by these ratios, a softer pad that spreads the strike over a deeper penetration.
     The metatarsal points, and every point of the other feet, keep the law's own constants; as
@@ -49,12 +56,9 @@ class HeelPad:
     def __post_init__(self):
         check(self, "heel.")
 
-    def as_list(self) -> list[float]:
-        return list(asdict(self).values())
-
 
 @dataclass(frozen=True)
-class ToePad(HeelPad):
+class ToePad(_Ratios):
     """The heelpad foot's toe point, under a pad of its own (the toes' pulp, a shoe's toe box):
     the same law with k, cmax and h scaled by these ratios.  Its damping ramps over a deeper
     penetration, so that the trailing toe, rising fast as it lets go, keeps its load while it
