@@ -1,5 +1,5 @@
 """The foot models: the paper's rigid foot, a foot that rolls over its toes, and the paper's
-foot with a softer heel and sole patches, the default (it validates better against force
+foot with a softer heel and toe and sole patches, the default (it validates better against force
 plates and walks more patterns: docs/model.md).
 
 ``paper``: the foot is one rigid frustum carrying all five force points (section 2.3).

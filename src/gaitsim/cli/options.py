@@ -41,7 +41,7 @@ def add_foot(command) -> None:
     command.add_argument("--foot", choices=FOOT_MODELS, help="the feet's model: paper (one "
                          "rigid body, the paper's five points), toes (a toe segment on a "
                          "passive MTP joint) or heelpad (the paper's foot with a softer heel "
-                         f"and sole patches) (default: {DEFAULT_FOOT})")
+                         f"and toe, and sole patches) (default: {DEFAULT_FOOT})")
 
 
 def add_gains(command) -> None:
