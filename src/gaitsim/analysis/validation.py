@@ -39,16 +39,12 @@ def windows(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> list
     spans = []
     for start in on:
         later = off[off > start]
-        tap = bool(spans) and t[start] - spans[-1][1] < MIN_SWING
-        if not later.size:  # the data ends in this contact: the stance it belongs to with it
-            if tap:
-                spans.pop()
+        begun = float(t[start])
+        if spans and begun - spans[-1][1] < MIN_SWING:  # a tap: the stance before goes on
+            begun = spans.pop()[0]
+        if not later.size:  # the data ends in this contact: its stance is incomplete
             break
-        end = float(t[later[0]])
-        if tap:
-            spans[-1] = (spans[-1][0], end)
-        else:
-            spans.append((float(t[start]), end))
+        spans.append((begun, float(t[later[0]])))
     return [(a, b) for a, b in spans if a >= skip_before]
 
 

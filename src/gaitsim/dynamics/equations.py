@@ -35,9 +35,8 @@ class Model:
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
     (n_q in all); outputs: what the output function stacks (layout.outputs); pads: the
     contact points under the heelpad foot's pads, each with its pad's name in p ("heel",
-    "toe"; none for the other feet); patched: whether
-    the feet's points are sole patches that resist turning (the heelpad foot's,
-    contact.SolePatches).
+    "toe"; none for the other feet); patched: whether the feet's points are sole patches that
+    resist turning (the heelpad foot's, contact.SolePatches).
     """
 
     def __init__(self, subject: Subject):
@@ -65,10 +64,14 @@ class Model:
         assert model.nbMarkers() == N_POINTS + N_LANDMARKS
         return model
 
+    @cached_property
+    def segment_names(self) -> list[str]:
+        """The biorbd segments' names, in biorbd's order."""
+        return [self.biorbd.segment(i).name().to_string() for i in range(self.biorbd.nbSegment())]
+
     def segment_index(self, name: str) -> int:
         """The biorbd index of the segment called name."""
-        return [self.biorbd.segment(i).name().to_string()
-                for i in range(self.biorbd.nbSegment())].index(name)
+        return self.segment_names.index(name)
 
     def full_pose(self, q):
         """A pattern's pose (21, CasADi) as this model's q: the toes at rest (MTP angle 0)."""

@@ -62,7 +62,7 @@ def _newton_parts(model: Model, t, x, p):
     pos, vel, jac, _ = model.contact_kinematics(q, qdot)
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
     slopes = {}  # by the pad the point is under (None: none)
-    for pad in (None, "heel", "toe"):
+    for pad in dict.fromkeys((None, *model.pads.values())):
         force = b["contact_on"] * point_force(d, v, *point_law(b, pad))
         slopes[pad] = ca.Function(f"slopes_{pad or 'law'}", [d, v, p],
                                   [ca.jacobian(force, d), ca.jacobian(force, v)])
