@@ -1,6 +1,6 @@
-"""The heelpad foot (body/toes.py, contact.HeelPad and ToePad): the paper's rigid foot whose two
-heel points and whose toe point follow the paper's law with their own k, cmax and h; the
-metatarsal points, and every point of the paper foot, keep the law's own constants."""
+"""The heelpad foot (body/toes.py, contact.HeelPad, BallPad and ToePad): the paper's rigid foot
+whose two heel points, two metatarsal points and toe point follow the paper's law with their own
+k, cmax and h; every point of the paper foot keeps the law's own constants."""
 
 import casadi as ca
 import numpy as np
@@ -10,7 +10,7 @@ import gaitsim
 from gaitsim.body.skeleton import N_Q
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, load_subject, with_foot
 from gaitsim.cli import main
-from gaitsim.contact import ContactParameters, HeelPad, ToePad, point_force
+from gaitsim.contact import BallPad, ContactParameters, HeelPad, ToePad, point_force
 from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import LAYOUT, Model, ModelParameters, compile_model, pack_parameters
@@ -21,7 +21,13 @@ from gaitsim.walking.scenarios import HeldPose, stand
 from mujoco_forces import Engine
 
 HEELS = {0, 1, 5, 6}  # heel_medial and heel_lateral of the right foot, then the left's
+BALLS = {2, 3, 7, 8}  # first_metatarsal and fifth_metatarsal, the same
 TOES = {4, 9}  # the toe point of the right foot, then the left's
+PADS = {"heel": HEELS, "ball": BALLS, "toe": TOES}
+
+
+def _pad(i: int) -> str:
+    return next(name for name, points in PADS.items() if i in points)
 
 
 def _contact(model: Model) -> ca.Function:
@@ -46,33 +52,35 @@ def _law(d, v, c: ContactParameters) -> np.ndarray:
     return np.array(point_force(d, v, *c.as_list())).ravel()
 
 
-def test_the_heel_and_toe_points_are_the_pads_and_the_others_the_laws():
-    """Each point's force is the paper's law at its own position and velocity: with k, cmax and
-    h times the heel pad's ratios at the heel points and the toe pad's at the toe points, with
-    the law's own constants at the metatarsal points."""
+def test_each_point_follows_the_law_with_its_pads_constants():
+    """Each point's force is the paper's law at its own position and velocity, with k, cmax and
+    h times the heel pad's ratios at the heel points, the ball pad's at the metatarsal points
+    and the toe pad's at the toe points."""
     params = ModelParameters(heel=HeelPad(k_ratio=0.8, cmax_ratio=0.4, h_ratio=1.7),
+                             ball=BallPad(k_ratio=0.9, cmax_ratio=0.3, h_ratio=2.2),
                              toe=ToePad(k_ratio=1.3, cmax_ratio=0.6, h_ratio=2.5))
     c = params.contact
-    heel = ContactParameters(k=c.k * 0.8, cmax=c.cmax * 0.4, h=c.h * 1.7)
-    toe = ContactParameters(k=c.k * 1.3, cmax=c.cmax * 0.6, h=c.h * 2.5)
+    laws = {"heel": ContactParameters(k=c.k * 0.8, cmax=c.cmax * 0.4, h=c.h * 1.7),
+            "ball": ContactParameters(k=c.k * 0.9, cmax=c.cmax * 0.3, h=c.h * 2.2),
+            "toe": ContactParameters(k=c.k * 1.3, cmax=c.cmax * 0.6, h=c.h * 2.5)}
     contact = _contact(Model(with_foot(load_subject(), "heelpad")))
     p = pack_parameters(params, HeldPose(np.zeros(N_Q)))
-    differs = {"heel": 0, "toe": 0}
+    differs = dict.fromkeys(PADS, 0)
     for x in _states(12):
         pos, vel, forces = (np.array(a) for a in contact(x, p))
         for i in range(N_POINTS):
-            want = _law(pos[:, i], vel[:, i], heel if i in HEELS else toe if i in TOES else c)
+            want = _law(pos[:, i], vel[:, i], laws[_pad(i)])
             np.testing.assert_allclose(forces[:, i], want, rtol=1e-12, atol=1e-9)
-            pad = "heel" if i in HEELS else "toe" if i in TOES else None
-            if pad and forces[2, i] > 0.0:
-                differs[pad] += not np.allclose(forces[:, i], _law(pos[:, i], vel[:, i], c))
+            if forces[2, i] > 0.0:
+                differs[_pad(i)] += not np.allclose(forces[:, i], _law(pos[:, i], vel[:, i], c))
     assert min(differs.values()) >= 3  # the pads really act: in the ground, not at the law's
 
 
-def test_the_pads_are_under_the_points_named_heel_and_toe():
+def test_the_pads_are_under_the_points_named_heel_metatarsal_and_toe():
     assert {CONTACT_POINTS[i % 5] for i in HEELS} == {"heel_medial", "heel_lateral"}
+    assert {CONTACT_POINTS[i % 5] for i in BALLS} == {"first_metatarsal", "fifth_metatarsal"}
     assert {CONTACT_POINTS[i % 5] for i in TOES} == {"toe"}
-    pads = {**{i: "heel" for i in HEELS}, **{i: "toe" for i in TOES}}
+    pads = {i: _pad(i) for i in range(N_POINTS)}
     assert Model(with_foot(load_subject(), "heelpad")).pads == pads
     assert Model(load_subject()).pads == pads  # the default foot
     assert Model(with_foot(load_subject(), "paper")).pads == {}
@@ -84,6 +92,7 @@ def test_the_paper_foot_does_not_see_the_pads():
     plain = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)))
     padded = plain.copy()
     padded[LAYOUT.slices()["heel"]] = (0.3, 0.1, 4.0)
+    padded[LAYOUT.slices()["ball"]] = (0.6, 0.3, 3.0)
     padded[LAYOUT.slices()["toe"]] = (2.0, 0.2, 0.5)
     for x in _states(6):
         a, b = (np.array(contact(x, p)[2]) for p in (plain, padded))
@@ -101,7 +110,7 @@ def test_the_newton_jacobian_has_the_pads_damping(heelpad):
     driving torques depending on the velocities (support, stabilisers and friction off: the
     friction's eps makes its slope at rest differ from a difference quotient's), the Newton
     Jacobian's velocity block is the exact one: central differences of f agree to 1e-6, the
-    pads' damping included (the heels' and toes' penetrations lie inside their pads' ramps)."""
+    pads' damping included (every point's penetration lies inside its pad's ramp)."""
     params = ModelParameters(contact=ContactParameters(mu=0.0), support=SupportingWrench.off(),
                              stabilisers=Stabilisers.off())
     x, params, pattern = stand(heelpad.model.subject, params)
@@ -113,7 +122,7 @@ def test_the_newton_jacobian_has_the_pads_damping(heelpad):
     block = j[N_Q:, N_Q:]
     assert np.linalg.norm(block - fd[N_Q:]) < 1e-6 * np.linalg.norm(fd[N_Q:])
     depth = -heelpad.evaluate_outputs(np.zeros(1), x[None], p)["positions"][0, :, 2]
-    for points, pad in ((HEELS, params.heel), (TOES, params.toe)):
+    for points, pad in ((HEELS, params.heel), (BALLS, params.ball), (TOES, params.toe)):
         inside = depth[sorted(points)]
         assert np.all((0.0 < inside) & (inside < pad.h_ratio * params.contact.h))
 
@@ -131,8 +140,8 @@ def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heel
     """Through the impact and the settling MuJoCo's accelerations under the same applied
     forces agree with ours (1e-8 of the acceleration scale).  The softer heel takes the
     impact's peak off the heel points (against the paper foot's drop), and at rest the feet
-    carry the weight, each point on its own spring: k times the pad's k_ratio at the heels and
-    toes, so the heels stand deeper than the paper's."""
+    carry the weight, each point on its own spring: k times its pad's k_ratio, so the heels
+    stand deeper than the paper's."""
     result = _drop(heelpad)
     engine = Engine(heelpad.model.subject, heelpad.model.coordinates, heelpad.model.marker_names)
     impact = int(np.argmax(result.point_forces[:, :, 2].sum(axis=1) > 0.0))
@@ -150,8 +159,7 @@ def test_a_drop_onto_the_pad_settles_and_mujoco_agrees_on_the_accelerations(heel
     assert np.max(np.abs(vertical / weight - 1.0)) < 1e-2
     depth = [-r.point_positions[-1, :, 2] for r in (result, paper)]
     params = ModelParameters()
-    ratio = np.ones(N_POINTS)
-    ratio[heels], ratio[sorted(TOES)] = params.heel.k_ratio, params.toe.k_ratio
+    ratio = np.array([getattr(params, _pad(i)).k_ratio for i in range(N_POINTS)])
     down = depth[0] > 1e-3
     assert down[heels].all()
     np.testing.assert_allclose(result.point_forces[-1, down, 2],
@@ -168,7 +176,7 @@ def test_each_foot_model_compiles_to_its_own_library():
 
 @pytest.mark.parametrize("field, value", [("cmax_ratio", -0.1), ("h_ratio", 0.0),
                                           ("k_ratio", 50.0)])
-@pytest.mark.parametrize("pad, name", [(HeelPad, "heel"), (ToePad, "toe")])
+@pytest.mark.parametrize("pad, name", [(HeelPad, "heel"), (BallPad, "ball"), (ToePad, "toe")])
 def test_out_of_bounds_ratios_are_named(pad, name, field, value):
     with pytest.raises(gaitsim.InputError, match=f"{name}.{field}"):
         pad(**{field: value})

@@ -56,6 +56,7 @@ def test_a_foot_models_own_parameters_belong_to_its_walks_alone():
     with pytest.raises(InputError, match="names no parameter of a walk on the paper foot"):
         select("foot", "paper")
     assert select("foot") == ["heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio",
+                              "ball.k_ratio", "ball.cmax_ratio", "ball.h_ratio",
                               "toe.k_ratio", "toe.cmax_ratio", "toe.h_ratio",
                               "patch.radius"]  # the default
     assert select("foot", "toes") == ["mtp.stiffness", "mtp.damping"]

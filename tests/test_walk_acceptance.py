@@ -21,7 +21,7 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 28.0  # % of the measured maximum: the default walk reaches 23.9 and 26.3
+LIMIT_REACHED = 19.0  # % of the measured maximum: the default walk reaches 17.2 and 16.8
 
 
 def _walk(walk: gaitsim.Walk):
@@ -68,13 +68,14 @@ def grf_agreement(default_walk, nominal) -> dict:
 
 def test_default_walk_grf_against_subject01(grf_agreement):
     """A guard on what was reached (docs/walking.md, 'Against measured force plates'): the
-    largest difference over the normalised stance, per foot, and the shape; issue 13's
-    fore-aft r above 0.9 and stance within 2 points of the measured fraction, both met."""
+    largest difference over the normalised stance, per foot, and the RMSE; issue 13's r above
+    0.95, fore-aft r above 0.9 and stance within 2 points of the measured fraction, all met."""
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
-        assert c["pearson_r"] > 0.91, foot  # reached: 0.917 and 0.916
-        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.918 and 0.921
+        assert c["rmse_percent_bw"] < 10.0, foot  # reached: 9.2 and 9.1
+        assert c["pearson_r"] > 0.95, foot  # reached: 0.956 and 0.957
+        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.944 and 0.947
         fraction = c["stance_fraction"]
         assert abs(fraction["simulated"] - fraction["measured"]) < 0.02, foot
 
@@ -144,8 +145,8 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
-    at 55 %); the heelpad foot takes it to 24-26 %, at least 20 points under it, and its RMSE
-    and r are better too (12.5 / 12.5 against 16.4 / 16.2 % BW, 0.917 / 0.916 against 0.884 /
+    at 55 %); the heelpad foot takes it to 17 %, at least 30 points under it, and its RMSE
+    and r are better too (9.2 / 9.1 against 16.4 / 16.2 % BW, 0.956 / 0.957 against 0.884 /
     0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():
@@ -154,7 +155,7 @@ def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, gr
         assert paper["max_difference_percent_of_max"] < 55.0, foot
         assert paper["pearson_r"] > 0.88, foot
         assert (c["max_difference_percent_of_max"]
-                < paper["max_difference_percent_of_max"] - 20.0), foot
+                < paper["max_difference_percent_of_max"] - 30.0), foot
         assert c["rmse_percent_bw"] < paper["rmse_percent_bw"], foot
         assert c["pearson_r"] > paper["pearson_r"], foot
 

@@ -46,27 +46,45 @@ class _Ratios:
 class HeelPad(_Ratios):
     """The heelpad foot's heel: its two heel points follow the same law with k, cmax and h
     scaled by these ratios, a softer pad that spreads the strike over a deeper penetration.
-    The metatarsal points, and every point of the other feet, keep the law's own constants; as
-    ratios, the pad follows any change of k, cmax and h."""
+    Every point of the other feet keeps the law's own constants; as ratios, the pad follows any
+    change of k, cmax and h."""
 
-    k_ratio: float = param(0.8, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
-    cmax_ratio: float = param(0.35, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
-    h_ratio: float = param(3.0, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+    k_ratio: float = param(0.53, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.32, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(2.2, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "heel.")
 
 
 @dataclass(frozen=True)
+class BallPad(_Ratios):
+    """The heelpad foot's ball (its two metatarsal points, under the metatarsal heads' fat pad):
+    the same law with k, cmax and h scaled by these ratios.  Less damped than the law's own
+    constants, so that the forefoot coming down at foot flat does not slap the ground, a jolt
+    that set the body ringing at 6.5 Hz in single support (docs/walking.md)."""
+
+    k_ratio: float = param(1.0, "1", 0.05, 20.0, "metatarsal points' stiffness as a share of k")
+    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "metatarsal points' damping as a share of "
+                              "cmax")
+    h_ratio: float = param(2.0, "1", 0.05, 20.0, "metatarsal points' damping ramp as a share "
+                           "of h")
+
+    def __post_init__(self):
+        check(self, "ball.")
+
+
+@dataclass(frozen=True)
 class ToePad(_Ratios):
     """The heelpad foot's toe point, under a pad of its own (the toes' pulp, a shoe's toe box):
-    the same law with k, cmax and h scaled by these ratios.  Its damping ramps over a deeper
-    penetration, so that the trailing toe, rising fast as it lets go, keeps its load while it
-    is deep instead of the damping cancelling the spring at once (docs/walking.md)."""
+    the same law with k, cmax and h scaled by these ratios.  Its damping ramps over a far
+    deeper penetration, so that it stays small while the toe is shallow: the trailing toe,
+    rising fast as it lets go, keeps its load while it is deep instead of the damping
+    cancelling the spring at once (docs/walking.md)."""
 
-    k_ratio: float = param(1.0, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
-    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
-    h_ratio: float = param(4.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
+    k_ratio: float = param(0.75, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
+    cmax_ratio: float = param(0.67, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
+    h_ratio: float = param(16.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "toe.")

@@ -3,7 +3,7 @@
 The paper's five groups: integrator settings; segment dimensions and masses (and the body's
 other lengths); contact parameters and the contact points' positions; stabiliser gains (the
 yaw, lateral and virtual-support gains that `gaitsim tune` finds); driving-torque gains; and a
-sixth, the parameters of the foot models beyond the paper's (the heel and toe pads' ratios,
+sixth, the parameters of the foot models beyond the paper's (the heel, ball and toe pads' ratios,
 the sole patches' radius, the MTP spring), for the foot that has them.  Each parameter is
 multiplied by 1 - fraction and by 1 + fraction; the walk's effects
 (analysis/effects.py) are compared with the nominal walk's.  The gains are the nominal walk's,
@@ -28,7 +28,8 @@ from gaitsim.walking import TUNABLE
 
 GROUPS = ("integrator", "body", "contact", "stabilisers", "driving", "foot")
 # a foot's own groups
-FOOT_PARAMETERS = {"heel": "heelpad", "toe": "heelpad", "patch": "heelpad", "mtp": "toes"}
+FOOT_PARAMETERS = {"heel": "heelpad", "ball": "heelpad", "toe": "heelpad", "patch": "heelpad",
+                   "mtp": "toes"}
 SEGMENTS = ("upper_trunk", "lower_trunk", "thigh", "shank", "foot")
 KINDS = ("trunk_flexion", "hip_flexion", "hip_adduction", "hip_rotation", "knee_flexion",
          "knee_rotation", "ankle_dorsiflexion", "ankle_inversion")
@@ -44,8 +45,8 @@ PARAMETERS = {
     **{f"points.{n}": "contact" for n in POINT_SETS},
     **{f"stabilisers.{n}": "stabilisers" for n in TUNABLE},
     **{f"driving.{g}.{k}": "driving" for g in ("kappa", "nu") for k in KINDS},
-    **{f"{pad}.{n}": "foot" for pad in ("heel", "toe") for n in ("k_ratio", "cmax_ratio",
-                                                                 "h_ratio")},
+    **{f"{pad}.{n}": "foot" for pad in ("heel", "ball", "toe")
+       for n in ("k_ratio", "cmax_ratio", "h_ratio")},
     "patch.radius": "foot",
     **{f"mtp.{n}": "foot" for n in ("stiffness", "damping")},
 }

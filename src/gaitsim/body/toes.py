@@ -1,5 +1,5 @@
 """The foot models: the paper's rigid foot, a foot that rolls over its toes, and the paper's
-foot with a softer heel and toe and sole patches, the default (it validates better against force
+foot with padded points and sole patches, the default (it validates better against force
 plates and walks more patterns: docs/model.md).
 
 ``paper``: the foot is one rigid frustum carrying all five force points (section 2.3).
@@ -13,12 +13,11 @@ the foot's mass, centre of mass and Table 1 figures are unchanged.  The MTP angl
 by the pattern (the measured trials lock it at 0): a passive spring-damper (control/toes.py)
 holds it, and its motion comes from the dynamics.
 
-``heelpad``: the paper's rigid foot and five points, with a softer heel and toe: its two heel
-points and its toe point follow the paper's law with their own k, cmax and h (contact.HeelPad,
-contact.ToePad).  A shoe's heel and the heel's fat pad are softer than its forefoot, and the
-paper's rigid heel takes the weight within 15 ms of touching down, where the force plates show a
-smooth rise; the paper's toe, rising fast at push-off, lets its load go at once while still
-deep, where the plates show the trailing foot unloading over the double support
+``heelpad``: the paper's rigid foot and five points, each under a pad: its heel, metatarsal and
+toe points follow the paper's law with k, cmax and h of their own (contact.HeelPad, BallPad,
+ToePad).  The paper's rigid heel takes the weight within 15 ms of touching down, where the force
+plates show a smooth rise; the paper's toe, rising fast at push-off, lets its load go at once
+while still deep, where the plates show the trailing foot unloading over the double support
 (docs/walking.md).  Its points are patches of sole, which resist the foot turning about the
 vertical (contact.SolePatches): a rigid foot on its toe point alone resists no turning at all.
 """
@@ -33,6 +32,7 @@ FOOT_MODELS = ("paper", "toes", "heelpad")
 DEFAULT_FOOT = "heelpad"
 TOE_POINTS = ("toe",)  # carried by the toes in the toes model; under the heelpad foot's toe pad
 HEEL_POINTS = ("heel_medial", "heel_lateral")  # the points under the heelpad foot's pad
+BALL_POINTS = ("first_metatarsal", "fifth_metatarsal")  # under the heelpad foot's ball pad
 
 
 @dataclass(frozen=True)

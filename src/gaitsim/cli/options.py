@@ -40,8 +40,9 @@ def add_body(command) -> None:
 def add_foot(command) -> None:
     command.add_argument("--foot", choices=FOOT_MODELS, help="the feet's model: paper (one "
                          "rigid body, the paper's five points), toes (a toe segment on a "
-                         "passive MTP joint) or heelpad (the paper's foot with a softer heel "
-                         f"and toe, and sole patches) (default: {DEFAULT_FOOT})")
+                         "passive MTP joint) or heelpad (the paper's foot with its heel, "
+                         "metatarsal and toe points under pads, and sole patches) (default: "
+                         f"{DEFAULT_FOOT})")
 
 
 def add_gains(command) -> None:

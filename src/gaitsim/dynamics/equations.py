@@ -17,7 +17,7 @@ import casadi as ca
 from gaitsim.body.biomod import biomod_text, marker_names
 from gaitsim.body.skeleton import N_Q, coordinates
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, Subject
-from gaitsim.body.toes import HEEL_POINTS, TOE_POINTS
+from gaitsim.body.toes import BALL_POINTS, HEEL_POINTS, TOE_POINTS
 from gaitsim.contact import padded_law, point_force, spin_moment
 from gaitsim.control.driving import driving_torque
 from gaitsim.control.phases import support_weight
@@ -35,7 +35,7 @@ class Model:
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
     (n_q in all); outputs: what the output function stacks (layout.outputs); pads: the
     contact points under the heelpad foot's pads, each with its pad's name in p ("heel",
-    "toe"; none for the other feet); patched: whether the feet's points are sole patches that
+    "ball", "toe"; none for the other feet); patched: whether the feet's points are sole patches that
     resist turning (the heelpad foot's, contact.SolePatches).
     """
 
@@ -235,12 +235,14 @@ class Model:
 
 def pads(foot_model: str) -> dict[int, str]:
     """The contact points (of both feet's N_POINTS) under a pad, each with its pad's name in p:
-    the heelpad foot's heel points ("heel") and toe point ("toe"), none for the other feet."""
+    the heelpad foot's heel points ("heel"), metatarsal points ("ball") and toe point ("toe"),
+    none for the other feet."""
     if foot_model != "heelpad":
         return {}
     per_foot = len(CONTACT_POINTS)
     return {side * per_foot + CONTACT_POINTS.index(name): pad for side in (0, 1)
-            for pad, names in (("heel", HEEL_POINTS), ("toe", TOE_POINTS)) for name in names}
+            for pad, names in (("heel", HEEL_POINTS), ("ball", BALL_POINTS), ("toe", TOE_POINTS))
+            for name in names}
 
 
 def point_law(b: dict, pad: str | None) -> list:

@@ -36,8 +36,8 @@ class Layout:
     blocks: tuple[tuple[str, int], ...] = (
         ("contact", 6), ("contact_on", 1), ("kappa", 15), ("nu", 15),
         ("psi", 6), ("eta", 6), ("support_on", 6), ("virtual_on", 6), ("lever", 1),
-        ("stabilisers", N_GAINS), ("push", 3), ("mtp", 2), ("heel", 3), ("toe", 3), ("patch", 1),
-        ("t0", 1), ("period", 1), ("pattern", N_Q * (2 + 2 * N_HARMONICS_MAX)),
+        ("stabilisers", N_GAINS), ("push", 3), ("mtp", 2), ("heel", 3), ("ball", 3), ("toe", 3),
+        ("patch", 1), ("t0", 1), ("period", 1), ("pattern", N_Q * (2 + 2 * N_HARMONICS_MAX)),
     )
 
     @property

@@ -9,7 +9,7 @@ from typing import Protocol
 import numpy as np
 
 from gaitsim.body.skeleton import N_Q
-from gaitsim.contact import ContactParameters, HeelPad, SolePatches, ToePad
+from gaitsim.contact import BallPad, ContactParameters, HeelPad, SolePatches, ToePad
 from gaitsim.control.driving import DrivingTorques
 from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
@@ -27,8 +27,8 @@ class Pattern(Protocol):
 @dataclass(frozen=True)
 class ModelParameters:
     """Everything of a run that enters p: contact law, driving torques, supporting wrench,
-    stabilisers, the toes' MTP joints (used by the toes foot only), the heel and toe pads and
-    the sole patches (used by the heelpad foot only)."""
+    stabilisers, the toes' MTP joints (used by the toes foot only), the heel, ball and toe pads
+    and the sole patches (used by the heelpad foot only)."""
 
     contact: ContactParameters = field(default_factory=ContactParameters)
     driving: DrivingTorques = field(default_factory=DrivingTorques)
@@ -37,6 +37,7 @@ class ModelParameters:
     contact_on: bool = True
     mtp: MtpJoint = field(default_factory=MtpJoint)
     heel: HeelPad = field(default_factory=HeelPad)
+    ball: BallPad = field(default_factory=BallPad)
     toe: ToePad = field(default_factory=ToePad)
     patch: SolePatches = field(default_factory=SolePatches)
 
@@ -58,6 +59,7 @@ def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
         eta=params.support.eta(), support_on=params.support.switches(),
         virtual_on=params.support.virtual_switches(), lever=params.support.lever,
         stabilisers=params.stabilisers.as_list(), push=push, mtp=params.mtp.as_list(),
-        heel=params.heel.as_list(), toe=params.toe.as_list(), patch=params.patch.as_list(), t0=t0,
+        heel=params.heel.as_list(), ball=params.ball.as_list(), toe=params.toe.as_list(),
+        patch=params.patch.as_list(), t0=t0,
         period=pattern.period, pattern=padded.ravel())
 
