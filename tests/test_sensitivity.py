@@ -26,7 +26,7 @@ def _everything(walk, settings) -> dict:
 def test_every_parameter_changes_by_its_factor_and_alone():
     nominal = _nominal(json.dumps(WALK, sort_keys=True))
     assert {PARAMETERS[n] for n in PARAMETERS} == set(GROUPS)
-    assert len(PARAMETERS) == 3 + 18 + 6 + 4 + 12 + 16 + 9
+    assert len(PARAMETERS) == 3 + 18 + 6 + 4 + 12 + 16 + 12
     before = _everything(nominal, changed_walk(nominal, "integrator.rtol", 1.0)[1])
     for name in PARAMETERS:
         walk, settings = changed_walk(nominal, name, 1.2)
@@ -60,7 +60,7 @@ def test_a_foot_models_own_parameters_belong_to_its_walks_alone():
                               "toe.k_ratio", "toe.cmax_ratio", "toe.h_ratio",
                               "patch.radius"]  # the default
     assert select("foot", "toes") == ["mtp.stiffness", "mtp.damping"]
-    assert len(select(None, "paper")) == len(PARAMETERS) - 9
+    assert len(select(None, "paper")) == len(PARAMETERS) - 12
     assert len(select(None)) == len(PARAMETERS) - 2
     assert all(has(n, "heelpad") for n in select(None, "heelpad"))
     with pytest.raises(InputError, match="heel.h_ratio belongs to the heelpad foot"):

@@ -116,7 +116,7 @@ def test_scaled_subjects_walk_20_s(height, mass):
 def test_default_walk_survives_pushes_of_15_n_s(nominal, direction, phase):
     """Issue 14's pushes (150 N for 0.1 s) in all of its 16 cells (docs/walking.md, 'Pushes');
     the paper foot falls after backward ones at heel strike.  The two sideways pushes at heel
-    strike (left at 50 %, right at 0 %) are the weakest: 15.9 N s fells them."""
+    strike (left at 50 %, right at 0 %) are the weakest: the bisection finds 15.0 N s."""
     push = stride_push(nominal.pattern.period, 15.0, direction, phase, 0.1)
     result = nominal.run(8.0, pushes=(push,))
     assert result.status == "complete", result.message
