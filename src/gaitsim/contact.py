@@ -61,8 +61,8 @@ class HeelPad(_Ratios):
 class BallPad(_Ratios):
     """The heelpad foot's ball (its two metatarsal points, under the metatarsal heads' fat pad):
     the same law with k, cmax and h scaled by these ratios.  Less damped than the law's own
-    constants, so that the forefoot coming down at foot flat does not slap the ground, a jolt
-    that set the body ringing at 6.5 Hz in single support (docs/walking.md)."""
+    constants: the forefoot coming down at foot flat then jolts the body less, which rang at
+    6.5 Hz in single support against the plates' smooth force (docs/walking.md)."""
 
     k_ratio: float = param(1.0, "1", 0.05, 20.0, "metatarsal points' stiffness as a share of k")
     cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "metatarsal points' damping as a share of "

@@ -35,8 +35,8 @@ class Model:
     coordinates: the names of q, the paper's 21 and, with the toes foot, the two MTPs
     (n_q in all); outputs: what the output function stacks (layout.outputs); pads: the
     contact points under the heelpad foot's pads, each with its pad's name in p ("heel",
-    "ball", "toe"; none for the other feet); patched: whether the feet's points are sole patches that
-    resist turning (the heelpad foot's, contact.SolePatches).
+    "ball", "toe"; none for the other feet); patched: whether the feet's points are sole
+    patches that resist turning (the heelpad foot's, contact.SolePatches).
     """
 
     def __init__(self, subject: Subject):
