@@ -4,6 +4,8 @@ import numpy as np
 import pytest
 
 import gaitsim
+from gaitsim.analysis.gait import format_ground
+from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.walking.footprints import contact_heights, heights_along
 from gaitsim.walking.ground import measured_stance
 from gaitsim.walking.start import static_penetration
@@ -36,3 +38,11 @@ def test_the_report_of_the_default_pattern_on_the_default_body(compiled):
     assert g["measured_stance_percent"] == pytest.approx(63.7, abs=0.1)
     assert g["stance_percent"] < g["measured_stance_percent"]  # our rigid foot lifts early
     assert g["at_measured_toe_off_mm"]["toe"] < 0.0
+    # at the measured heel strike (t = 0) the heel is still above the ground: the simulated
+    # strike comes later (docs/walking.md)
+    assert g["at_measured_heel_strike_mm"] == pytest.approx(
+        dict(zip(CONTACT_POINTS, depth[0] * 1000)), rel=1e-12)
+    assert max(g["at_measured_heel_strike_mm"][p] for p in ("heel_medial", "heel_lateral")) < 0.0
+    above = -1000 * depth[0, :2].max()
+    assert f"at the measured heel strike the heel is {above:.1f} mm above the ground" in \
+        format_ground(g)

@@ -202,8 +202,16 @@ def format_ground(g: dict) -> str:
                if g["measured_stance_percent"] is not None else "")
             + f"; deepest heel {deep['heel_medial']:.1f} mm, toe {deep['toe']:.1f} mm (static "
             f"penetration {g['static_mm']:.1f} mm)")
+    if g.get("at_measured_heel_strike_mm") is not None:
+        strike = g["at_measured_heel_strike_mm"]
+        line += "; at the measured heel strike the heel is " + _depth_words(
+            max(strike["heel_medial"], strike["heel_lateral"]))
     if g["at_measured_toe_off_mm"] is not None:
-        toe = g["at_measured_toe_off_mm"]["toe"]
-        line += (f"; at the measured toe-off the toe is {abs(toe):.1f} mm "
-                 f"{'deep' if toe > 0 else 'above the ground'}")
+        line += "; at the measured toe-off the toe is " + _depth_words(
+            g["at_measured_toe_off_mm"]["toe"])
     return line
+
+
+def _depth_words(depth_mm: float) -> str:
+    """A point's depth [mm] in words: '3.1 mm deep' or '6.0 mm above the ground'."""
+    return f"{abs(depth_mm):.1f} mm {'deep' if depth_mm > 0 else 'above the ground'}"

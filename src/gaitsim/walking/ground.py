@@ -25,13 +25,15 @@ class Ground:
     """The right foot's contact points over a stride of the fitted pattern: each point's
     greatest depth [mm] and the share of the stride it is down [%]; the share of the stride
     the foot has any point down (its kinematic stance) [%] and the measured stance [%] (from the
-    pattern's gait events, None without them); each point's depth at the measured toe-off [mm]
-    (negative: the pattern has lifted it already); and the static penetration the fit aims at."""
+    pattern's gait events, None without them); each point's depth at the measured heel strike
+    (the pattern's t = 0, where the clock puts every right heel strike) and at the measured
+    toe-off [mm] (negative: above the ground); and the static penetration the fit aims at."""
 
     deepest_mm: dict[str, float]
     down_percent: dict[str, float]
     stance_percent: float
     measured_stance_percent: float | None
+    at_measured_heel_strike_mm: dict[str, float] | None
     at_measured_toe_off_mm: dict[str, float] | None
     static_mm: float
 
@@ -44,18 +46,24 @@ def ground_report(pattern: GaitPattern, heights: ca.Function,
     depth = -heights_along(heights, pattern.value(t))[:, :len(CONTACT_POINTS)]
     down = depth > 0.0
     measured = measured_stance(pattern.provenance.get("events", {}), pattern.period)
-    at_toe_off = None
+    at_strike = at_toe_off = None
     if measured is not None:
-        q = pattern.value(np.array([measured * pattern.period]))
-        at_toe_off = {p: float(-1000 * z) for p, z in
-                      zip(CONTACT_POINTS, heights_along(heights, q)[0, :len(CONTACT_POINTS)])}
+        at_strike, at_toe_off = (_depths_at(pattern, heights, s) for s in (0.0, measured))
     return Ground(deepest_mm={p: float(1000 * depth[:, i].max())
                               for i, p in enumerate(CONTACT_POINTS)},
                   down_percent={p: float(100 * down[:, i].mean())
                                 for i, p in enumerate(CONTACT_POINTS)},
                   stance_percent=float(100 * down.any(axis=1).mean()),
                   measured_stance_percent=None if measured is None else 100 * measured,
-                  at_measured_toe_off_mm=at_toe_off, static_mm=1000 * static_penetration)
+                  at_measured_heel_strike_mm=at_strike, at_measured_toe_off_mm=at_toe_off,
+                  static_mm=1000 * static_penetration)
+
+
+def _depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
+    """Each right-foot point's depth [mm] at ``share`` of the stride after the heel strike."""
+    q = pattern.value(np.array([share * pattern.period]))
+    return {p: float(-1000 * z) for p, z in
+            zip(CONTACT_POINTS, heights_along(heights, q)[0, :len(CONTACT_POINTS)])}
 
 
 def measured_stance(events: dict, period: float) -> float | None:
