@@ -18,9 +18,11 @@ import numpy as np
 
 import gaitsim
 from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES
+from gaitsim.common.physics import GRAVITY
 
 HELD_OUT = 7.5  # s of the plates' recording: stances from here on are not fitted to
 SKIP = 2.5      # s: the walk's start is left out
+TAP = 0.1       # s: a contact shorter than this is a tap, not a stance
 NAMES = ("heel.k_ratio", "heel.cmax_ratio", "heel.h_ratio", "ball.cmax_ratio", "ball.h_ratio",
          "toe.k_ratio", "toe.cmax_ratio", "toe.h_ratio")
 PLATES = gaitsim.read_force_plates(DEFAULT_PLATES)  # your plates: read_force_plates(path)
@@ -40,12 +42,12 @@ def with_pads(params, ratios: dict):
 
 
 def taps(t, fz) -> int:
-    """Contacts after the walk's start shorter than 0.1 s: a toe bouncing after toe-off."""
+    """Contacts after the walk's start shorter than TAP: a toe bouncing after toe-off."""
     on = fz > 20.0
     change = np.flatnonzero(on[1:] != on[:-1]) + 1
     starts, ends = change[on[change]], change[~on[change]]
     return sum(1 for s in starts if t[s] > SKIP and (ends > s).any()
-               and t[ends[ends > s][0]] - t[s] < 0.1)
+               and t[ends[ends > s][0]] - t[s] < TAP)
 
 
 def figures(walk, ratios: dict, duration: float, within: tuple):
@@ -54,7 +56,7 @@ def figures(walk, ratios: dict, duration: float, within: tuple):
     if not result.complete:
         return None, result
     forces = {foot: result.grf[:, i, :] for i, foot in enumerate("rl")}
-    return gaitsim.against_plates(result.t, forces, PLATES, walk.weight, MASS * 9.81, SKIP,
+    return gaitsim.against_plates(result.t, forces, PLATES, walk.weight, MASS * GRAVITY, SKIP,
                                   within), result
 
 

@@ -61,8 +61,8 @@ def _newton_parts(model: Model, t, x, p):
     b = LAYOUT.split(p)
     pos, vel, jac, _ = model.contact_kinematics(q, qdot)
     d, v = ca.MX.sym("d", 3), ca.MX.sym("v", 3)
-    slopes = {}  # by the pad the point is under (None: none)
-    for pad in dict.fromkeys((None, *model.pads.values())):
+    slopes = {}  # by the pad the point is under (None: none), for the laws the points use
+    for pad in dict.fromkeys(model.pads.get(i) for i in range(N_POINTS)):
         force = b["contact_on"] * point_force(d, v, *point_law(b, pad))
         slopes[pad] = ca.Function(f"slopes_{pad or 'law'}", [d, v, p],
                                   [ca.jacobian(force, d), ca.jacobian(force, v)])
