@@ -3,8 +3,8 @@ foot.
 
 The references (tests/data: time, the 21 coordinates and their rates at every 10th sample)
 were written for the paper foot by the code before the library was restructured into layers
-(commit 3d510a7 gave the same states to the last bit), and for the heelpad foot when its ball
-pad and searched pads came (on an AMD EPYC), so any change of a walk's numbers shows here; a
+(commit 3d510a7 gave the same states to the last bit), and for the heelpad foot when its pads
+and yaw gain were last searched (on an AMD EPYC), so any change of a walk's numbers shows here; a
 deliberate change of the physics writes a new reference with its reason in the commit.  On the
 machine that wrote a reference the states agree to 1e-9; on another the CPU's floating-point
 kernels round differently, CVODES takes other steps, and the states move within the

@@ -49,9 +49,9 @@ class HeelPad(_Ratios):
     Every point of the other feet keeps the law's own constants; as ratios, the pad follows any
     change of k, cmax and h."""
 
-    k_ratio: float = param(0.53, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
-    cmax_ratio: float = param(0.32, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
-    h_ratio: float = param(2.2, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+    k_ratio: float = param(0.52, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.36, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(2.1, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "heel.")
@@ -83,8 +83,8 @@ class ToePad(_Ratios):
     cancelling the spring at once (docs/walking.md)."""
 
     k_ratio: float = param(0.75, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
-    cmax_ratio: float = param(0.67, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
-    h_ratio: float = param(16.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
+    cmax_ratio: float = param(0.64, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
+    h_ratio: float = param(15.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "toe.")
