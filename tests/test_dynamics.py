@@ -1,9 +1,12 @@
 """The equations of motion: compiled against interpreted, and the conservation laws."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from gaitsim.common.physics import GRAVITY
+from gaitsim.contact import BallPad, HeelPad, ToePad
 from gaitsim.body.skeleton import N_Q, index
 from gaitsim.control.driving import DrivingTorques
 from gaitsim.control.support import SupportingWrench
@@ -142,15 +145,24 @@ def test_two_runs_identical(standing, compiled):
                                                                   standing.point_forces)
 
 
-BUDGET = 15  # steps per ms: the 2 cm drop's impact needs 16-25 in its millisecond at rtol 1e-5
+BUDGET = 16  # steps per ms: the drop's first millisecond needs 15 at rtol 1e-5, its impact 17
 LOOSE = {"rtol": 1e-5, "atol": 1e-5}  # (at the default 5e-6 its first millisecond needs 19-20)
+SAME_LAW = {"heel": HeelPad(1.0, 1.0, 1.0), "ball": BallPad(1.0, 1.0, 1.0),
+            "toe": ToePad(1.0, 1.0, 1.0)}  # every point on the law's own k, cmax and h
+
+
+def _drop(compiled):
+    """Standing 2 cm above the ground, every point on the paper's contact constants: its impact
+    is what needs the steps (on the heelpad foot's pads 15 a millisecond suffice)."""
+    x0, params, pattern = stand(compiled.model.subject)
+    x0[2] += 0.02
+    return x0, replace(params, **SAME_LAW), pattern
 
 
 def test_solver_failure_keeps_results(compiled):
     """A 2 cm drop with too few steps allowed per sample: the run fails at the impact and keeps
     every sample before it, also those of the failing chunk."""
-    x0, params, pattern = stand(compiled.model.subject)
-    x0[2] += 0.02
+    x0, params, pattern = _drop(compiled)
     settings = IntegratorSettings(max_steps=BUDGET, chunk=0.02, **LOOSE)
     result = simulate(compiled, x0, params, pattern, 1.0, settings, progress=False)
     assert result.status == "failed"
@@ -164,8 +176,7 @@ def test_solver_failure_keeps_results(compiled):
 def test_step_budget_is_per_millisecond(compiled):
     """The same steps per ms that fail the drop at 1 kHz results let it finish at 10 Hz:
     the impact needs more than BUDGET steps in its millisecond, not in 100 ms."""
-    x0, params, pattern = stand(compiled.model.subject)
-    x0[2] += 0.02
+    x0, params, pattern = _drop(compiled)
     settings = IntegratorSettings(max_steps=BUDGET, chunk=0.1, sample_rate=10.0, **LOOSE)
     assert simulate(compiled, x0, params, pattern, 1.0, settings, progress=False).complete
 
