@@ -3,11 +3,11 @@ foot.
 
 The references (tests/data: time, the 21 coordinates and their rates at every 10th sample)
 were written for the paper foot by the code before the library was restructured into layers
-(commit 3d510a7 gave the same states to the last bit), and for the heelpad foot when its pads
-and yaw gain were last searched (on an AMD EPYC), so any change of a walk's numbers shows here; a
-deliberate change of the physics writes a new reference with its reason in the commit.  On the
-machine that wrote a reference the states agree to 1e-9; on another the CPU's floating-point
-kernels round differently, CVODES takes other steps, and the states move within the
+(commit 3d510a7 gave the same states to the last bit), and for the heelpad foot when its pads,
+yaw gain and sole patches were last chosen (on an AMD EPYC), so any change of a walk's numbers
+shows here; a deliberate change of the physics writes a new reference with its reason in the
+commit.  On the machine that wrote a reference the states agree to 1e-9; on another the CPU's
+floating-point kernels round differently, CVODES takes other steps, and the states move within the
 integrator's accuracy (measured on an AMD EPYC: 5.4e-5 m or rad, 2.3e-3 m/s or rad/s), so the
 bounds are 2e-4 and 1e-2.  A 1 % change of a knee, trunk, lateral-stabiliser gain or of mu
 moved the 2 s walk by 0.11-1.7 mm or mrad and 0.016-0.55 m/s or rad/s, beyond them.  Runs on

@@ -49,7 +49,7 @@ def test_the_patches_only_take_energy():
 
 
 def test_radius_is_a_bounded_parameter():
-    assert SolePatches().radius == 0.025
+    assert SolePatches().radius == 0.04
     with pytest.raises(InputError, match="patch.radius"):
         SolePatches(radius=-0.01)
 
@@ -147,4 +147,5 @@ def test_the_mjcf_export_gives_the_heelpad_spheres_torsional_friction():
         assert len(spheres) == 10
         assert set(mj.geom_condim[spheres]) == {condim}
         if foot == "heelpad":
-            np.testing.assert_allclose(mj.geom_friction[spheres, 1], 0.45 * 0.025)
+            np.testing.assert_allclose(mj.geom_friction[spheres, 1],
+                                       0.45 * SolePatches().radius)

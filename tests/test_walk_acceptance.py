@@ -21,7 +21,7 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 18.0  # % of the measured maximum: the default walk reaches 16.4 and 16.4
+LIMIT_REACHED = 17.0  # % of the measured maximum: the default walk reaches 14.0 and 15.8
 
 
 def _walk(walk: gaitsim.Walk):
@@ -73,9 +73,9 @@ def test_default_walk_grf_against_subject01(grf_agreement):
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
-        assert c["rmse_percent_bw"] < 9.5, foot  # reached: 8.9 and 8.7
-        assert c["pearson_r"] > 0.95, foot  # reached: 0.959 and 0.961
-        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.944 and 0.947
+        assert c["rmse_percent_bw"] < 9.0, foot  # reached: 8.0 and 7.6
+        assert c["pearson_r"] > 0.95, foot  # reached: 0.967 and 0.970
+        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.946 and 0.950
         fraction = c["stance_fraction"]
         assert abs(fraction["simulated"] - fraction["measured"]) < 0.02, foot
 

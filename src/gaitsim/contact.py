@@ -49,9 +49,9 @@ class HeelPad(_Ratios):
     Every point of the other feet keeps the law's own constants; as ratios, the pad follows any
     change of k, cmax and h."""
 
-    k_ratio: float = param(0.52, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
-    cmax_ratio: float = param(0.36, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
-    h_ratio: float = param(2.1, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+    k_ratio: float = param(0.45, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(2.25, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "heel.")
@@ -82,9 +82,9 @@ class ToePad(_Ratios):
     rising fast as it lets go, keeps its load while it is deep instead of the damping
     cancelling the spring at once (docs/walking.md)."""
 
-    k_ratio: float = param(0.75, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
-    cmax_ratio: float = param(0.64, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
-    h_ratio: float = param(15.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
+    k_ratio: float = param(0.7, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
+    cmax_ratio: float = param(0.75, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
+    h_ratio: float = param(14.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "toe.")
@@ -98,7 +98,7 @@ class SolePatches:
     leg's and the pelvis's yaw (without it the body spins on the foot: docs/model.md).  Each foot
     gets the moment of spin_moment from its vertical force."""
 
-    radius: float = param(0.025, "m", 0.0, 0.2, "torsion radius r of the sole patches (a "
+    radius: float = param(0.04, "m", 0.0, 0.2, "torsion radius r of the sole patches (a "
                           "uniformly pressed disc of radius a has r = 2a/3); 0: points only, "
                           "as the paper")
 
