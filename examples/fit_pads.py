@@ -17,7 +17,7 @@ import cma
 import numpy as np
 
 import gaitsim
-from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES
+from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES, contacts
 from gaitsim.common.physics import GRAVITY
 
 HELD_OUT = 7.5  # s of the plates' recording: stances from here on are not fitted to
@@ -43,11 +43,8 @@ def with_pads(params, ratios: dict):
 
 def taps(t, fz) -> int:
     """Contacts after the walk's start shorter than TAP: a toe bouncing after toe-off."""
-    on = fz > 20.0
-    change = np.flatnonzero(on[1:] != on[:-1]) + 1
-    starts, ends = change[on[change]], change[~on[change]]
-    return sum(1 for s in starts if t[s] > SKIP and (ends > s).any()
-               and t[ends[ends > s][0]] - t[s] < TAP)
+    return sum(1 for start, end in contacts(t, fz)
+               if start > SKIP and end is not None and end - start < TAP)
 
 
 def figures(walk, ratios: dict, duration: float, within: tuple):

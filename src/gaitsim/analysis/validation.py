@@ -29,22 +29,30 @@ FOOT = {"r": "right", "l": "left"}
 COMPONENTS = {"vertical": 2, "fore_aft": 0, "medio_lateral": 1}  # index in (x, y, z)
 
 
+def contacts(t: np.ndarray, fz: np.ndarray) -> list:
+    """(start, end) times of every contact, the vertical force above CONTACT_THRESHOLD, as
+    measured: taps included; end None for the contact the data ends in."""
+    loaded = fz > CONTACT_THRESHOLD
+    change = np.flatnonzero(loaded[1:] != loaded[:-1]) + 1
+    on, off = change[loaded[change]], change[~loaded[change]]
+    found = []
+    for start in on:
+        later = off[off > start]
+        found.append((float(t[start]), float(t[later[0]]) if later.size else None))
+    return found
+
+
 def windows(t: np.ndarray, fz: np.ndarray, skip_before: float = -np.inf) -> list:
     """(start, end) times of every complete stance starting after skip_before.  A foot off the
     ground for less than MIN_SWING only tapped it (a toe bouncing after toe-off, say): its
     stance goes on through the tap, as the walk summary's strides do."""
-    loaded = fz > CONTACT_THRESHOLD
-    change = np.flatnonzero(loaded[1:] != loaded[:-1]) + 1
-    on, off = change[loaded[change]], change[~loaded[change]]
     spans = []
-    for start in on:
-        later = off[off > start]
-        begun = float(t[start])
+    for begun, end in contacts(t, fz):
         if spans and begun - spans[-1][1] < MIN_SWING:  # a tap: the stance before goes on
             begun = spans.pop()[0]
-        if not later.size:  # the data ends in this contact: its stance is incomplete
+        if end is None:  # the data ends in this contact: its stance is incomplete
             break
-        spans.append((begun, float(t[later[0]])))
+        spans.append((begun, end))
     return [(a, b) for a, b in spans if a >= skip_before]
 
 
