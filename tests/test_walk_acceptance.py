@@ -21,7 +21,6 @@ from gaitsim.patterns.trial import fit_trial
 
 pytestmark = pytest.mark.acceptance
 DURATION = 20.0
-LIMIT_REACHED = 17.0  # % of the measured maximum: the default walk reaches 14.0 and 15.8
 
 
 def _walk(walk: gaitsim.Walk):
@@ -67,23 +66,32 @@ def grf_agreement(default_walk, nominal) -> dict:
 
 
 def test_default_walk_grf_against_subject01(grf_agreement):
-    """A guard on what was reached (docs/walking.md, 'Against measured force plates'): the
-    largest difference over the normalised stance, per foot, and the RMSE; issue 13's r above
-    0.95, fore-aft r above 0.9 and stance within 2 points of the measured fraction, all met."""
+    """Issue 13's targets (docs/walking.md, 'Against measured force plates'), per foot: the
+    largest vertical difference under the paper's 15 % of the measured maximum, RMSE under 8 %
+    body weight, r above 0.95, fore-aft r above 0.9 and stance within 2 points of the measured
+    fraction.  Reached, right / left: 14.1 / 13.6 %, RMSE 7.9 / 7.6, r 0.967 / 0.970, fore-aft
+    r 0.943 / 0.948, stance 62.4 % against 63.6 / 63.1 %."""
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
-        assert c["max_difference_percent_of_max"] < LIMIT_REACHED, foot
-        assert c["rmse_percent_bw"] < 9.0, foot  # reached: 8.0 and 7.6
-        assert c["pearson_r"] > 0.95, foot  # reached: 0.967 and 0.970
-        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot  # 0.946 and 0.950
+        assert c["max_difference_percent_of_max"] < 15.0, foot
+        assert c["rmse_percent_bw"] < 8.0, foot
+        assert c["pearson_r"] > 0.95, foot
+        assert c["components"]["fore_aft"]["pearson_r"] > 0.9, foot
         fraction = c["stance_fraction"]
         assert abs(fraction["simulated"] - fraction["measured"]) < 0.02, foot
 
 
-@pytest.mark.xfail(strict=True, reason="the paper's 15 % is not reached yet (docs/walking.md)")
-def test_default_walk_grf_within_the_papers_15_percent(grf_agreement):
-    for c in grf_agreement.values():
-        assert c["max_difference_percent_of_max"] < 15.0
+def test_scaled_to_subject01_the_walk_agrees_as_well(grf_agreement):
+    """Scaled to subject01's own body (1.803 m, 72.6 kg), the walk is within the paper's 15 % of
+    its plates and no further from them than the default body's, to the figure's 0.1 point.
+    Reached: 14.14 / 13.62 % against the default body's 14.13 / 13.62 %."""
+    walk = gaitsim.Walk(height=1.803, mass=72.6)
+    result, s = _walk(walk)
+    _straight(result, s)
+    for foot, c in _against_plates(walk, result).items():
+        unscaled = grf_agreement[foot]["max_difference_percent_of_max"]
+        assert c["max_difference_percent_of_max"] < 15.0, foot
+        assert c["max_difference_percent_of_max"] < unscaled + 0.1, foot
 
 
 @pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
@@ -145,8 +153,8 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
-    at 55 %); the heelpad foot takes it to 17 %, at least 30 points under it, and its RMSE
-    and r are better too (9.2 / 9.1 against 16.4 / 16.2 % BW, 0.956 / 0.957 against 0.884 /
+    at 55 %); the heelpad foot takes it to 14 %, at least 30 points under it, and its RMSE
+    and r are better too (7.9 / 7.6 against 16.4 / 16.2 % BW, 0.967 / 0.970 against 0.884 /
     0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():

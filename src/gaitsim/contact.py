@@ -49,9 +49,9 @@ class HeelPad(_Ratios):
     Every point of the other feet keeps the law's own constants; as ratios, the pad follows any
     change of k, cmax and h."""
 
-    k_ratio: float = param(0.45, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
-    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
-    h_ratio: float = param(2.25, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
+    k_ratio: float = param(0.462, "1", 0.05, 20.0, "heel points' stiffness as a share of k")
+    cmax_ratio: float = param(0.625, "1", 0.0, 20.0, "heel points' damping as a share of cmax")
+    h_ratio: float = param(3.07, "1", 0.05, 20.0, "heel points' damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "heel.")
@@ -60,14 +60,15 @@ class HeelPad(_Ratios):
 @dataclass(frozen=True)
 class BallPad(_Ratios):
     """The heelpad foot's ball (its two metatarsal points, under the metatarsal heads' fat pad):
-    the same law with k, cmax and h scaled by these ratios.  Less damped than the law's own
-    constants: the forefoot coming down at foot flat then jolts the body less, which rang at
-    6.5 Hz in single support against the plates' smooth force (docs/walking.md)."""
+    the same law with k, cmax and h scaled by these ratios.  Softer and less damped than the
+    law's own constants: the forefoot coming down at foot flat then jolts the body less, which
+    rang at 6.5 Hz in single support against the plates' smooth force (docs/walking.md)."""
 
-    k_ratio: float = param(1.0, "1", 0.05, 20.0, "metatarsal points' stiffness as a share of k")
-    cmax_ratio: float = param(0.5, "1", 0.0, 20.0, "metatarsal points' damping as a share of "
+    k_ratio: float = param(0.863, "1", 0.05, 20.0, "metatarsal points' stiffness as a share of "
+                           "k")
+    cmax_ratio: float = param(0.436, "1", 0.0, 20.0, "metatarsal points' damping as a share of "
                               "cmax")
-    h_ratio: float = param(2.0, "1", 0.05, 20.0, "metatarsal points' damping ramp as a share "
+    h_ratio: float = param(1.8, "1", 0.05, 20.0, "metatarsal points' damping ramp as a share "
                            "of h")
 
     def __post_init__(self):
@@ -82,9 +83,9 @@ class ToePad(_Ratios):
     rising fast as it lets go, keeps its load while it is deep instead of the damping
     cancelling the spring at once (docs/walking.md)."""
 
-    k_ratio: float = param(0.7, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
-    cmax_ratio: float = param(0.75, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
-    h_ratio: float = param(14.0, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
+    k_ratio: float = param(0.715, "1", 0.05, 20.0, "toe point's stiffness as a share of k")
+    cmax_ratio: float = param(0.78, "1", 0.0, 20.0, "toe point's damping as a share of cmax")
+    h_ratio: float = param(13.65, "1", 0.05, 20.0, "toe point's damping ramp as a share of h")
 
     def __post_init__(self):
         check(self, "toe.")
