@@ -69,8 +69,8 @@ def test_default_walk_grf_against_subject01(grf_agreement):
     """Issue 13's targets (docs/walking.md, 'Against measured force plates'), per foot: the
     largest vertical difference under the paper's 15 % of the measured maximum, RMSE under 8 %
     body weight, r above 0.95, fore-aft r above 0.9 and stance within 2 points of the measured
-    fraction.  Reached, right / left: 14.1 / 13.6 %, RMSE 7.9 / 7.6, r 0.967 / 0.970, fore-aft
-    r 0.943 / 0.948, stance 62.4 % against 63.6 / 63.1 %."""
+    fraction.  Reached, right / left: 14.0 / 13.6 %, RMSE 7.98 / 7.63, r 0.967 / 0.970,
+    fore-aft r 0.944 / 0.948, stance 62.5 % against 63.6 / 63.1 %."""
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < 15.0, foot
@@ -84,7 +84,7 @@ def test_default_walk_grf_against_subject01(grf_agreement):
 def test_scaled_to_subject01_the_walk_agrees_as_well(grf_agreement):
     """Scaled to subject01's own body (1.803 m, 72.6 kg), the walk is within the paper's 15 % of
     its plates and no further from them than the default body's, to the figure's 0.1 point.
-    Reached: 14.14 / 13.62 % against the default body's 14.13 / 13.62 %."""
+    Reached: 13.92 / 13.54 % against the default body's 13.97 / 13.62 %."""
     walk = gaitsim.Walk(height=1.803, mass=72.6)
     result, s = _walk(walk)
     _straight(result, s)
@@ -124,7 +124,7 @@ def test_scaled_subjects_walk_20_s(height, mass):
 def test_default_walk_survives_pushes_of_15_n_s(nominal, direction, phase):
     """Issue 14's pushes (150 N for 0.1 s) in all of its 16 cells (docs/walking.md, 'Pushes');
     the paper foot falls after backward ones at heel strike.  The two sideways pushes at heel
-    strike (left at 50 %, right at 0 %) are the weakest: the bisection finds 15.0 N s."""
+    strike (left at 50 %, right at 0 %) are the weakest: the bisection finds 15.9 N s."""
     push = stride_push(nominal.pattern.period, 15.0, direction, phase, 0.1)
     result = nominal.run(8.0, pushes=(push,))
     assert result.status == "complete", result.message
@@ -154,7 +154,7 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
     at 55 %); the heelpad foot takes it to 14 %, at least 30 points under it, and its RMSE
-    and r are better too (7.9 / 7.6 against 16.4 / 16.2 % BW, 0.967 / 0.970 against 0.884 /
+    and r are better too (8.0 / 7.6 against 16.4 / 16.2 % BW, 0.967 / 0.970 against 0.884 /
     0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():
