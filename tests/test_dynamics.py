@@ -10,6 +10,7 @@ from gaitsim.contact import BallPad, HeelPad, ToePad
 from gaitsim.body.skeleton import N_Q, index
 from gaitsim.control.driving import DrivingTorques
 from gaitsim.control.support import SupportingWrench
+from gaitsim.walking.gains import walk_parameters
 from gaitsim.walking.scenarios import HeldPose, stand
 from gaitsim.dynamics import ModelParameters, pack_parameters
 from gaitsim.dynamics.newton import dae_jacobian
@@ -152,11 +153,13 @@ SAME_LAW = {"heel": HeelPad(1.0, 1.0, 1.0), "ball": BallPad(1.0, 1.0, 1.0),
 
 
 def _drop(compiled):
-    """Standing 2 cm above the ground, every point on the paper's contact constants: its impact
-    is what needs the steps (on the heelpad foot's pads 15 a millisecond suffice)."""
+    """Standing 2 cm above the ground, every point on the paper's contact constants and the
+    ankles on the paper foot's damping: its impact is what needs the steps (on the heelpad foot's
+    pads 15 a millisecond suffice; with its ankle damping the first millisecond needs 17, as
+    many as the impact)."""
     x0, params, pattern = stand(compiled.model.subject)
     x0[2] += 0.02
-    return x0, replace(params, **SAME_LAW), pattern
+    return x0, replace(params, **SAME_LAW, driving=walk_parameters(foot="paper").driving), pattern
 
 
 def test_solver_failure_keeps_results(compiled):

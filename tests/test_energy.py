@@ -11,9 +11,14 @@ from gaitsim.body.skeleton import N_Q, REVOLUTE_NAMES
 from gaitsim.control.support import SupportingWrench
 from gaitsim.dynamics import ModelParameters
 from gaitsim.simulate import IntegratorSettings, simulate
+from gaitsim.walking.gains import walk_parameters
 from gaitsim.walking.scenarios import HeldPose
 
-ACTUATED_FLIGHT = ModelParameters(support=SupportingWrench.off(), contact_on=False)
+# The paper foot's ankle damping (30 N m s/rad): the default foot's 120 stops a foot's random
+# rate within about 80 us (the foot's effective inertia about the ankle, 0.0099 kg m^2, over
+# the damping), which the power's samples (50 us) do not resolve for the quadrature.
+ACTUATED_FLIGHT = ModelParameters(support=SupportingWrench.off(), contact_on=False,
+                                  driving=walk_parameters(foot="paper").driving)
 
 
 def test_joint_work_is_the_change_of_mechanical_energy_in_flight(compiled):

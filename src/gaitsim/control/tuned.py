@@ -7,7 +7,10 @@ and the files an earlier `gaitsim tune` wrote, for --gains.
 The default foot's stabiliser deltas are the defaults of Stabilisers; its virtual support's psi
 and eta of z, pitch and roll and its lever are those of the default SupportingWrench.  LEVER is
 how each foot's default walk shares the virtual support between the legs
-(SupportingWrench.lever): the heelpad foot by the lever rule (docs/walking.md).
+(SupportingWrench.lever): the heelpad foot by the lever rule (docs/walking.md).  ANKLE_DAMPING is
+each foot's damping of the ankles' dorsiflexion actuators (DrivingTorques): the heelpad foot's
+four times the others', which brings its ground reaction forces closer to the force plates
+(docs/walking.md).
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ FORMAT = "gaitsim-tuned-gains/1"  # what `gaitsim tune` writes
 FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
          "heelpad": "tuned_walk_heelpad.json"}  # per foot model
 LEVER = {"paper": 0.0, "toes": 0.0, "heelpad": 1.0}  # SupportingWrench.lever, per foot model
+ANKLE_DAMPING = {"paper": 30.0, "toes": 30.0, "heelpad": 120.0}  # nu of the ankles' dorsiflexion
+# actuators [N m s/rad], per foot model: the heelpad foot's chosen against the force plates
 
 
 def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
@@ -68,3 +73,4 @@ FOOT_GAINS = {foot: read_gains(resources.files("gaitsim") / "data" / name)[0]
               for foot, name in FILES.items()}
 GAINS = FOOT_GAINS[DEFAULT_FOOT]  # the defaults of Stabilisers and SupportingWrench
 DEFAULT_LEVER = LEVER[DEFAULT_FOOT]  # the default of SupportingWrench.lever
+DEFAULT_ANKLE_DAMPING = ANKLE_DAMPING[DEFAULT_FOOT]  # the default of the ankles' JointGains.nu

@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from gaitsim.body.toes import DEFAULT_FOOT
 from gaitsim.control.tuned import BOUNDS as TUNABLE
-from gaitsim.control.tuned import FOOT_GAINS, LEVER, STABILISER_GAINS
+from gaitsim.control.tuned import ANKLE_DAMPING, FOOT_GAINS, LEVER, STABILISER_GAINS
 from gaitsim.dynamics import ModelParameters
 
 SUPPORT_GAINS = {"psi_z": ("z", "psi"), "eta_z": ("z", "eta"),
@@ -29,8 +29,8 @@ def tuned_gains(foot: str = DEFAULT_FOOT) -> dict[str, float]:
 
 def walk_parameters(gains: dict[str, float] | None = None, foot: str = DEFAULT_FOOT
                     ) -> ModelParameters:
-    """A foot's default walk (its tuned gains and lever rule, control/tuned.py) with some of
-    its tuned gains (TUNABLE's names) changed."""
+    """A foot's default walk (its tuned gains, lever rule and ankle damping, control/tuned.py)
+    with some of its tuned gains (TUNABLE's names) changed."""
     params = ModelParameters()
     gains = {**tuned_gains(foot), **(gains or {})}
     unknown = set(gains) - set(TUNABLE)
@@ -43,7 +43,9 @@ def walk_parameters(gains: dict[str, float] | None = None, foot: str = DEFAULT_F
         if name in SUPPORT_GAINS:
             component, gain = SUPPORT_GAINS[name]
             components[component] = replace(components[component], **{gain: value})
-    return replace(params, stabilisers=stabilisers,
+    ankles = {name: replace(gain, nu=ANKLE_DAMPING[foot]) for name, gain in
+              params.driving.gains.items() if name.startswith("ankle_dorsiflexion")}
+    return replace(params, stabilisers=stabilisers, driving=params.driving.with_gains(**ankles),
                    support=replace(params.support, components=components, lever=LEVER[foot]))
 
 
