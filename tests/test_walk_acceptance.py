@@ -69,8 +69,8 @@ def test_default_walk_grf_against_subject01(grf_agreement):
     """Issue 13's targets (docs/walking.md, 'Against measured force plates'), per foot: the
     largest vertical difference under the paper's 15 % of the measured maximum, RMSE under 8 %
     body weight, r above 0.95, fore-aft r above 0.9 and stance within 2 points of the measured
-    fraction.  Reached, right / left: 14.0 / 13.6 %, RMSE 7.98 / 7.63, r 0.967 / 0.970,
-    fore-aft r 0.944 / 0.948, stance 62.5 % against 63.6 / 63.1 %."""
+    fraction.  Reached, right / left: 13.5 / 13.0 %, RMSE 7.66 / 7.26, r 0.970 / 0.973,
+    fore-aft r 0.940 / 0.944, stance 62.6 % against 63.6 / 63.1 %."""
     for foot, c in grf_agreement.items():
         assert c["stances_simulated"] >= 12, foot
         assert c["max_difference_percent_of_max"] < 15.0, foot
@@ -83,8 +83,9 @@ def test_default_walk_grf_against_subject01(grf_agreement):
 
 def test_scaled_to_subject01_the_walk_agrees_as_well(grf_agreement):
     """Scaled to subject01's own body (1.803 m, 72.6 kg), the walk is within the paper's 15 % of
-    its plates and no further from them than the default body's, to the figure's 0.1 point.
-    Reached: 13.92 / 13.54 % against the default body's 13.97 / 13.62 %."""
+    its plates, no further from them than the default body's (to the figure's 0.1 point), and
+    its RMSE under 8 % body weight.  Reached: 13.46 / 12.97 % against the default body's
+    13.52 / 13.02 %, RMSE 7.89 / 7.48 (the default body's 7.66 / 7.26)."""
     walk = gaitsim.Walk(height=1.803, mass=72.6)
     result, s = _walk(walk)
     _straight(result, s)
@@ -92,6 +93,7 @@ def test_scaled_to_subject01_the_walk_agrees_as_well(grf_agreement):
         unscaled = grf_agreement[foot]["max_difference_percent_of_max"]
         assert c["max_difference_percent_of_max"] < 15.0, foot
         assert c["max_difference_percent_of_max"] < unscaled + 0.1, foot
+        assert c["rmse_percent_bw"] < 8.0, foot
 
 
 @pytest.mark.parametrize("name", ["k", "cmax", "h", "mu"])
