@@ -32,7 +32,8 @@ def _default_gains() -> dict[str, JointGains]:
     by_kind = {"trunk_flexion": (2000.0, 40.0), "hip_flexion": (3000.0, 40.0),
                "hip_adduction": (2000.0, 30.0), "hip_rotation": (500.0, 10.0),
                "knee_flexion": (3000.0, 40.0), "knee_rotation": (300.0, 6.0),
-               "ankle_dorsiflexion": (3000.0, DEFAULT_ANKLE_DAMPING), "ankle_inversion": (1000.0, 15.0)}
+               "ankle_dorsiflexion": (3000.0, DEFAULT_ANKLE_DAMPING),
+               "ankle_inversion": (1000.0, 15.0)}
     out = {}
     for name in REVOLUTE_NAMES:
         kind = name[:-2] if name.endswith(("_r", "_l")) else name
