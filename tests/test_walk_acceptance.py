@@ -155,9 +155,9 @@ def test_the_paper_foot_walks_20_s(paper_walk):
 
 def test_the_default_foot_is_closer_to_the_plates_than_the_papers(paper_walk, grf_agreement):
     """Against subject01's plates the paper foot's largest vertical difference is 50 % (guarded
-    at 55 %); the heelpad foot takes it to 14 %, at least 30 points under it, and its RMSE
-    and r are better too (8.0 / 7.6 against 16.4 / 16.2 % BW, 0.967 / 0.970 against 0.884 /
-    0.892)."""
+    at 55 %); the heelpad foot takes it to 13.5 / 13.0 %, at least 30 points under it, and its
+    RMSE and r are better too (7.7 / 7.3 against 16.4 / 16.2 % BW, 0.970 / 0.973 against
+    0.884 / 0.892)."""
     found = _against_plates(paper_walk[0], paper_walk[1])
     for foot, paper in found.items():
         c = grf_agreement[foot]

@@ -9,8 +9,8 @@ and eta of z, pitch and roll and its lever are those of the default SupportingWr
 how each foot's default walk shares the virtual support between the legs
 (SupportingWrench.lever): the heelpad foot by the lever rule (docs/walking.md).  ANKLE_DAMPING is
 each foot's damping of the ankles' dorsiflexion actuators (DrivingTorques): the heelpad foot's
-four times the others', which brings its ground reaction forces closer to the force plates
-(docs/walking.md).
+is raised, which brings its ground reaction forces closer to the force plates (docs/walking.md,
+"The ankles' damping").
 """
 
 from __future__ import annotations
@@ -38,8 +38,7 @@ FORMAT = "gaitsim-tuned-gains/1"  # what `gaitsim tune` writes
 FILES = {"paper": "tuned_walk.json", "toes": "tuned_walk_toes.json",
          "heelpad": "tuned_walk_heelpad.json"}  # per foot model
 LEVER = {"paper": 0.0, "toes": 0.0, "heelpad": 1.0}  # SupportingWrench.lever, per foot model
-ANKLE_DAMPING = {"paper": 30.0, "toes": 30.0, "heelpad": 120.0}  # nu of the ankles' dorsiflexion
-# actuators [N m s/rad], per foot model: the heelpad foot's chosen against the force plates
+ANKLE_DAMPING = {"paper": 30.0, "toes": 30.0, "heelpad": 120.0}  # N m s/rad, per foot model
 
 
 def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
