@@ -27,6 +27,9 @@ def test_example_runs(script, tmp_path, compiled):
     if script.stem == "own_trial":  # subject11's trial on its own body, the default foot
         doc = json.loads((tmp_path / "results" / "own_trial" / "summary.json").read_text())
         assert doc["status"] == "complete" and doc["t_end"] == 10.0
+    if script.stem == "body_height":  # five bodies walked 20 s and drawn
+        assert done.stdout.count(": complete,") == 5
+        assert (tmp_path / "body_height.png").stat().st_size > 10_000
 
 
 def test_the_scripted_walk_is_ten_lines_with_no_private_import():
