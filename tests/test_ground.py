@@ -5,9 +5,12 @@ import pytest
 
 import gaitsim
 from gaitsim.analysis.gait import format_ground
+from gaitsim.analysis.harmonics import plates_step_harmonics
+from gaitsim.analysis.validation import DEFAULT_PLATES
+from gaitsim.common.physics import GRAVITY
 from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.walking.footprints import contact_heights, heights_along
-from gaitsim.walking.ground import measured_stance
+from gaitsim.walking.ground import implied_force_harmonics, measured_stance
 from gaitsim.walking.start import static_penetration
 
 
@@ -46,3 +49,31 @@ def test_the_report_of_the_default_pattern_on_the_default_body(compiled):
     above = -1000 * depth[0, :2].max()
     assert f"at the measured heel strike the heel is {above:.1f} mm above the ground" in \
         format_ground(g)
+
+
+def test_the_force_a_rigid_bounce_needs_is_its_acceleration(compiled):
+    """Every joint still and the trunk bouncing as z = z0 + A cos(2 w t) + B sin(4 w t), w the
+    stride's angular frequency: the whole body moves rigidly, so the ground must give
+    1 + z''/g body weights, step harmonics A (2 w)^2 / g and B (4 w)^2 / g and nothing else."""
+    walk = gaitsim.Walk()
+    period, n = 1.1, 4
+    coefficients = np.zeros((21, 2 + 2 * n))
+    tz = 2
+    coefficients[tz, 0], coefficients[tz, 1 + 2], coefficients[tz, 2 + n + 3] = 0.95, 0.01, 0.002
+    coefficients[0, 1] = 1.2  # walking forward at 1.2 m/s does not change the vertical force
+    bounce = gaitsim.GaitPattern(period, coefficients)
+    w = 2 * np.pi / period
+    expected = [0.01 * (2 * w) ** 2 / GRAVITY, 0.002 * (4 * w) ** 2 / GRAVITY, 0.0, 0.0]
+    np.testing.assert_allclose(implied_force_harmonics(bounce, walk.model), expected,
+                               rtol=1e-9, atol=1e-12)
+
+
+def test_the_default_pattern_needs_the_plates_vault_and_more_of_the_higher_harmonics(compiled):
+    """subject01's motion on the default body against subject01's own plates (docs/walking.md):
+    at the step frequency within 5 %, at twice it several times the plates'."""
+    implied = gaitsim.Walk().pattern.provenance["ground"]["implied_force_harmonics_bw"]
+    plates = plates_step_harmonics(gaitsim.read_force_plates(DEFAULT_PLATES))
+    assert implied[0] == pytest.approx(plates[0], rel=0.05)
+    assert implied[1] > 3 * plates[1]
+    assert "its motion needs both feet's vertical force by harmonic of the step frequency " \
+        f"{implied[0]:.3f}" in format_ground(gaitsim.Walk().pattern.provenance["ground"])

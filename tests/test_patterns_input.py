@@ -4,12 +4,13 @@
 from __future__ import annotations
 
 import argparse
+import json
 
 import numpy as np
 import pytest
 
 from gaitsim.common.errors import InputError
-from gaitsim.cli.fit import RESIDUALS_CSV, RESIDUALS_PNG, add_parser, run
+from gaitsim.cli.fit import GROUND_JSON, RESIDUALS_CSV, RESIDUALS_PNG, add_parser, run
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import to_gaitsim
 from gaitsim.patterns.trial import fit_trial
@@ -175,6 +176,9 @@ def test_a_successful_fit_writes_pattern_table_and_plot(tmp_path, trials, capsys
     assert (reports / RESIDUALS_PNG).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     printed = capsys.readouterr().out
     assert "hip_flexion_r" in printed and "neutral (no data)" in printed
+    ground = json.loads((reports / GROUND_JSON).read_text())
+    assert len(ground["plates_force_harmonics_bw"]) == len(ground["implied_force_harmonics_bw"])
+    assert "the trial's force plates, by harmonic of the step frequency" in printed
 
 
 def test_bad_output_places_are_refused(tmp_path, trials):

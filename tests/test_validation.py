@@ -7,8 +7,11 @@ import shutil
 import numpy as np
 import pytest
 
+from gaitsim.analysis.harmonics import (HARMONICS, plates_step_harmonics, step_harmonics,
+                                       stride_time)
 from gaitsim.analysis.validation import COMPONENTS, against_plates, stance_fraction
 from gaitsim.cli import main
+from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.simulate.result import Result
 
@@ -73,6 +76,43 @@ def test_validate_compares_three_components_against_the_shipped_plates(walked, c
         assert peaks["loading"]["at_percent"] < 50 <= peaks["push_off"]["at_percent"]
         assert 0.5 < c["stance_fraction"]["measured"] < 0.75
     assert (walked / "grf_validation.png").is_file()
+
+
+def test_step_harmonics_of_a_force_made_of_them():
+    """A force of known step harmonics over 10.4 strides, with stance onsets a stride apart."""
+    stride = 1.1
+    t = np.arange(0.0, 10.4 * stride, 1e-3)
+    w = 4 * np.pi * t / stride  # the step frequency's phase
+    fz = 1.0 + 0.2 * np.cos(w) + 0.05 * np.sin(2 * w + 0.3) + 0.01 * np.cos(4 * w - 1.0)
+    np.testing.assert_allclose(step_harmonics(t, fz, stride), [0.2, 0.05, 0.0, 0.01], atol=2e-6)
+    assert step_harmonics(t, fz, stride, skip_before=t[-1] - 0.9 * stride) is None
+    right = np.where((t % stride) < 0.62 * stride, 700.0, 0.0)
+    assert stride_time(t, right) == pytest.approx(stride, abs=1e-3)
+    assert stride_time(t, right, skip_before=t[-1] - 1.5 * stride) is None
+
+
+def test_the_plates_harmonics_in_body_weights_and_where_the_plates_lose_the_body(trials):
+    """Over whole strides of steady walking the mean vertical force is the weight: subject01's
+    plates give the same harmonics per its 72.6 kg as per their own mean to 1 %.  subject11's
+    overground plates miss the first and last steps (a foot off the plates): none."""
+    plates = read_force_plates(trials / PLATES)
+    np.testing.assert_allclose(plates_step_harmonics(plates),
+                               plates_step_harmonics(plates, 72.6 * GRAVITY), rtol=0.01)
+    overground = read_force_plates(trials / "opensim_rajagopal_subject11_overground/grf_walk.mot")
+    assert plates_step_harmonics(overground) is None
+
+
+def test_validate_reports_the_step_harmonics(walked, capsys):
+    """Walking's vertical force is above all the vault over each stance leg: for both the walk
+    and the plates the first harmonic is the largest, each over its own stride."""
+    assert main(["validate", str(walked), "--skip", "1.0"]) == 0
+    assert "by harmonic of the step frequency" in capsys.readouterr().out
+    steps = json.loads((walked / "grf_validation.json").read_text())["step_harmonics"]
+    for side in ("simulated_bw", "measured_bw"):
+        assert len(steps[side]) == HARMONICS
+        assert steps[side][0] == max(steps[side]) > 0.1
+    assert steps["stride_s"]["measured"] == pytest.approx(1.2276, abs=1e-3)  # subject01's plates
+    assert steps["stride_s"]["simulated"] == pytest.approx(1.2233, abs=2e-3)  # the pattern's
 
 
 def test_validate_refuses_a_walk_that_did_not_complete(walked, tmp_path, capsys):

@@ -13,12 +13,14 @@ import json
 import sys
 from pathlib import Path
 
+from gaitsim.analysis import harmonics
 from gaitsim.analysis.gait import format_ground
 from gaitsim.common.atomic import write_png, write_text
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_file, check_folder, claim_folder, json_format
 from gaitsim.patterns import report
 from gaitsim.patterns.fit import DEFAULT_HARMONICS
+from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.pattern import FORMAT
 from gaitsim.patterns.trial import fit_trial
 from gaitsim.viz import residuals
@@ -89,9 +91,15 @@ def run(args: argparse.Namespace) -> int:
         walk = Walk(pattern=trial.pattern)
         ground = walk.pattern.provenance["ground"]
         stance = walk.pattern.provenance.get("stance")
-        write_text(folder / GROUND_JSON, json.dumps({**ground, "stance_fit": stance}, indent=1,
-                                                    sort_keys=True) + "\n")
+        plates = harmonics.plates_step_harmonics(read_force_plates(args.grf)) if args.grf \
+            else None
+        write_text(folder / GROUND_JSON, json.dumps(
+            {**ground, "stance_fit": stance, "plates_force_harmonics_bw": plates}, indent=1,
+            sort_keys=True) + "\n")
         print(f"on the built-in body ({walk.subject.height:g} m): " + format_ground(ground))
+        if plates is not None:
+            print("the trial's force plates, by harmonic of the step frequency: "
+                  + " ".join(f"{a:.3f}" for a in plates) + " body weights (their mean force)")
         if stance is not None:
             print(f"its trailing foot fitted to the ground: {stance['misfit_rms_before_mm']:.1f}"
                   f" mm RMS off the hand-over of the weight before, "

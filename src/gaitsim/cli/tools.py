@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gaitsim.analysis import harmonics
 from gaitsim.analysis.validation import (DEFAULT_MASS, DEFAULT_PLATES, FOOT, VALIDATE_SKIP,
                                          against_plates)
 from gaitsim.body.biomod import biomod_text, written_by_gaitsim
@@ -235,15 +236,22 @@ def validate_folder(folder: Path, plates_path: Path, mass: float, skip: float,
     later = walk.time >= skip
     share = (float(np.mean(walk.support_z[later]) / weight)
              if walk.support_z is not None and later.any() else 0.0)
+    steps = harmonics.compared(walk.time, {f: walk.forces[f][:, 2] for f in FOOT}, plates,
+                               weight, mass * GRAVITY, skip)
     for foot, c in result.items():
         print(_line(foot, c))
+    if steps is not None:
+        print("both feet's vertical force by harmonic of the step frequency, body weights: "
+              "simulated " + " ".join(f"{a:.3f}" for a in steps["simulated_bw"]) +
+              ", measured " + " ".join(f"{a:.3f}" for a in steps["measured_bw"]))
     if abs(share) > 0.01:
         print(f"the supporting force carries {100 * share:.1f} % of the body weight: the feet's "
               "forces are compared with the whole weight, so they fall short by that much")
     mark(folder, VALIDATION)
     write_text(folder / VALIDATION[0], json.dumps(
         {"grf": str(plates_path), "mass_kg": mass, "skip_s": skip, "plates_from_s": plates_from,
-         "support_share_of_weight": share, "feet": result}, indent=1, sort_keys=True) + "\n")
+         "support_share_of_weight": share, "feet": result, "step_harmonics": steps}, indent=1,
+        sort_keys=True) + "\n")
     write_png(figure(result), folder / VALIDATION[1])
     return 0
 

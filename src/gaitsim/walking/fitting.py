@@ -57,7 +57,7 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
                                        k, samples)
         if report is not None:
             provenance["stance"] = asdict(report)
-    report = ground_report(placed, heights, static_penetration(model, k))
+    report = ground_report(placed, model, heights, static_penetration(model, k))
     return GaitPattern(pattern.period, placed.coefficients,
                        {**provenance, "ground": asdict(report)}, fitted.residuals)
 

@@ -1,5 +1,6 @@
 """Where a fitted pattern puts the feet against the ground: how deep each contact point goes, how
-long it is down, and how deep it still is when the pattern lifts the foot.
+long it is down, and how deep it still is when the pattern lifts the foot; and the vertical
+force its motion needs from the ground.
 
 A pattern measured on another person's skeleton drives our rigid foot into the floor or lifts
 it early; these figures say where and by how much (positive depth: below the ground), for the
@@ -13,8 +14,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from gaitsim.analysis.harmonics import periodic_step_harmonics
 from gaitsim.body.subject import CONTACT_POINTS
+from gaitsim.common.physics import GRAVITY
+from gaitsim.dynamics import Model
 from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.walking.balance import momentum_function
 from gaitsim.walking.footprints import heights_along
 
 SAMPLES = 400  # per stride
@@ -27,7 +32,9 @@ class Ground:
     the foot has any point down (its kinematic stance) [%] and the measured stance [%] (from the
     pattern's gait events, None without them); each point's depth at the measured heel strike
     (the pattern's t = 0, where the clock puts every right heel strike) and at the measured
-    toe-off [mm] (negative: above the ground); and the static penetration the fit aims at."""
+    toe-off [mm] (negative: above the ground); the static penetration the fit aims at; and the
+    step harmonics of both feet's vertical force that the pattern's motion needs on this body
+    [body weights] (implied_force_harmonics)."""
 
     deepest_mm: dict[str, float]
     down_percent: dict[str, float]
@@ -36,9 +43,10 @@ class Ground:
     at_measured_heel_strike_mm: dict[str, float] | None
     at_measured_toe_off_mm: dict[str, float] | None
     static_mm: float
+    implied_force_harmonics_bw: list[float]
 
 
-def ground_report(pattern: GaitPattern, heights: ca.Function,
+def ground_report(pattern: GaitPattern, model: Model, heights: ca.Function,
                   static_penetration: float) -> Ground:
     """The figures of :class:`Ground` for the pattern on a model (heights: its contact points'
     heights, footprints.contact_heights; static_penetration in m)."""
@@ -56,7 +64,21 @@ def ground_report(pattern: GaitPattern, heights: ca.Function,
                   stance_percent=float(100 * down.any(axis=1).mean()),
                   measured_stance_percent=None if measured is None else 100 * measured,
                   at_measured_heel_strike_mm=at_strike, at_measured_toe_off_mm=at_toe_off,
-                  static_mm=1000 * static_penetration)
+                  static_mm=1000 * static_penetration,
+                  implied_force_harmonics_bw=implied_force_harmonics(pattern, model))
+
+
+def implied_force_harmonics(pattern: GaitPattern, model: Model) -> list[float]:
+    """Step harmonics [body weights] of the vertical force that the pattern's motion needs from
+    the ground on this body: Newton's law for its centre of mass, 1 + z_c'' / g, with the
+    pattern's own accelerations, over a stride (analysis/harmonics.py).  The measured motion
+    on rigid segments against the same subject's force plates says which of a walk's
+    departures from the plates the pattern brings and which the walk adds (docs/walking.md)."""
+    t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
+    motion = [np.asarray(f(t), dtype=float).T for f in
+              (pattern.value, pattern.velocity, pattern.acceleration)]
+    com_acc = np.asarray(momentum_function(model).expand().map(SAMPLES)(*motion)[1])
+    return periodic_step_harmonics(1.0 + com_acc[2] / GRAVITY)
 
 
 def _depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
