@@ -2,12 +2,14 @@
 scaled to five heights at subject01's mass (72.6 kg), each walk's stances compared with
 subject01's plates.  The same joint angles on longer legs make longer steps at the same cadence,
 so a taller body walks faster and its vertical force swings more (docs/walking.md, "Against
-measured force plates").  Prints a line per body and writes body_height.png: the right foot's
+measured force plates").  Prints a line per body, with both feet's vertical force at the step
+frequency and twice it (analysis/harmonics.py), and writes body_height.png: the right foot's
 mean vertical force over the stance beside the plates', and speed and RMSE against height."""
 
 import matplotlib.pyplot as plt
 
 import gaitsim
+from gaitsim.analysis import harmonics
 from gaitsim.analysis.validation import DEFAULT_MASS, DEFAULT_PLATES, VALIDATE_SKIP
 from gaitsim.common.physics import GRAVITY
 
@@ -21,8 +23,10 @@ def validated(height: float, plates) -> dict:
     forces = {f: result.grf[:, i, :] for i, f in enumerate("rl")}
     figures = gaitsim.against_plates(result.t, forces, plates, walk.weight,
                                      DEFAULT_MASS * GRAVITY, VALIDATE_SKIP)
+    steps = harmonics.compared(result.t, {f: forces[f][:, 2] for f in "rl"}, plates,
+                               walk.weight, DEFAULT_MASS * GRAVITY, VALIDATE_SKIP)
     return {"status": result.status, "speed": result.summary()["mean_speed_m_per_s"],
-            **figures}
+            "steps": steps, **figures}
 
 
 def main():
@@ -32,8 +36,11 @@ def main():
         run = runs[height] = validated(height, plates)
         rmse = " / ".join(f"{run[f]['rmse_percent_bw']:.2f}" for f in "rl")
         peak = run["r"]["peaks"]["simulated"]["loading"]["value_bw"]
+        sim, meas = run["steps"]["simulated_bw"], run["steps"]["measured_bw"]
         print(f"{height:.3f} m: {run['status']}, {run['speed']:.3f} m/s, vertical RMSE {rmse} "
-              f"% BW (right / left), loading peak {peak:.3f} BW", flush=True)
+              f"% BW (right / left), loading peak {peak:.3f} BW, at the step frequency "
+              f"{sim[0]:.3f} and twice it {sim[1]:.3f} BW (plates {meas[0]:.3f}, {meas[1]:.3f})",
+              flush=True)
 
     fig, (curves, trend) = plt.subplots(1, 2, figsize=(11, 4.2))
     stance = [100 * i / (len(runs[HEIGHTS[0]]["r"]["measured_mean_bw"]) - 1)
