@@ -62,8 +62,8 @@ def plates_step_harmonics(plates, weight: float | None = None) -> list[float] | 
 
 def periodic_step_harmonics(fz: np.ndarray) -> list[float]:
     """Amplitudes of fz (body weights), sampled evenly over exactly one stride (the last sample
-    one interval before its end), at k times the step frequency, k = 1..HARMONICS: exact for a
-    force of fewer than len(fz) / 4 step harmonics."""
+    one interval before its end), at k times the step frequency, k = 1..HARMONICS: the discrete
+    Fourier transform, exact for a force of fewer than len(fz) / 2 harmonics of the stride."""
     n = len(fz)
     phase = 2 * np.pi * np.arange(n) / n
     return [float(2 * abs(np.mean(fz * np.exp(-2j * k * phase)))) for k in range(1, HARMONICS + 1)]

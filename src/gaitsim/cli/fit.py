@@ -99,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"on the built-in body ({walk.subject.height:g} m): " + format_ground(ground))
         if plates is not None:
             print("the trial's force plates, by harmonic of the step frequency: "
-                  + " ".join(f"{a:.3f}" for a in plates) + " body weights (their mean force)")
+                  + " ".join(f"{a:.3f}" for a in plates) + " body weights (as their mean force)")
         if stance is not None:
             print(f"its trailing foot fitted to the ground: {stance['misfit_rms_before_mm']:.1f}"
                   f" mm RMS off the hand-over of the weight before, "
