@@ -14,8 +14,7 @@ import numpy as np
 
 from gaitsim.analysis.validation import windows
 from gaitsim.patterns.forceplates import CONTACT_THRESHOLD
-
-HARMONICS = 4  # how many multiples of the step frequency are reported
+from gaitsim.patterns.symmetry import STEP_HARMONICS as HARMONICS
 
 
 def stride_time(t: np.ndarray, fz_right: np.ndarray, skip_before: float = -np.inf) -> float | None:
@@ -58,15 +57,6 @@ def plates_step_harmonics(plates, weight: float | None = None) -> list[float] | 
     if inside is None or total[inside].min() < CONTACT_THRESHOLD:
         return None
     return step_harmonics(plates.time, total / (weight or total[inside].mean()), stride)
-
-
-def periodic_step_harmonics(fz: np.ndarray) -> list[float]:
-    """Amplitudes of fz (body weights), sampled evenly over exactly one stride (the last sample
-    one interval before its end), at k times the step frequency, k = 1..HARMONICS: the discrete
-    Fourier transform, exact for a force of fewer than len(fz) / 2 harmonics of the stride."""
-    n = len(fz)
-    phase = 2 * np.pi * np.arange(n) / n
-    return [float(2 * abs(np.mean(fz * np.exp(-2j * k * phase)))) for k in range(1, HARMONICS + 1)]
 
 
 def compared(t: np.ndarray, fz_feet: dict, plates, sim_weight: float, meas_weight: float,

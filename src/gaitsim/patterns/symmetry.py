@@ -13,6 +13,8 @@ Rz(-yaw) Ry(pitch) Rx(-roll):
 - height, pitch and trunk flexion repeat every step: period T/2, a mean and even harmonics;
 - lateral position, yaw and roll change sign every step: odd harmonics only, zero mean;
 - forward position is mean speed x t plus an every-step part: mean, slope, even harmonics.
+So does anything of the whole body's that the mirror keeps, as the ground's vertical force:
+its harmonics of the step frequency are the stride's even ones (step_amplitudes).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from gaitsim.body.skeleton import REVOLUTE_NAMES
 
 EVERY_STEP = ("lower_trunk_tz", "lower_trunk_pitch", "trunk_flexion")
 ALTERNATING = ("lower_trunk_ty", "lower_trunk_yaw", "lower_trunk_roll")
+STEP_HARMONICS = 4  # multiples of the step frequency that step_amplitudes reports
 FORWARD = "lower_trunk_tx"
 RIGHT_LEG = tuple(n for n in REVOLUTE_NAMES if n.endswith("_r"))
 
@@ -61,3 +64,13 @@ def half_stride_later(row: np.ndarray) -> np.ndarray:
     n = (len(row) - 2) // 2
     sign = (-1.0) ** np.arange(1, n + 1)
     return np.concatenate([row[:2], sign * row[2:2 + n], sign * row[2 + n:]])
+
+
+def step_amplitudes(samples: np.ndarray) -> list[float]:
+    """Amplitudes at 1..STEP_HARMONICS times the step frequency (the stride's even harmonics)
+    of a quantity sampled evenly over exactly one stride, the last sample one interval before
+    its end: the discrete Fourier transform, exact for fewer than len(samples) / 2 harmonics of
+    the stride."""
+    phase = 2 * np.pi * np.arange(len(samples)) / len(samples)
+    return [float(2 * abs(np.mean(samples * np.exp(-2j * k * phase))))
+            for k in range(1, STEP_HARMONICS + 1)]

@@ -14,11 +14,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from gaitsim.analysis.harmonics import periodic_step_harmonics
 from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.common.physics import GRAVITY
 from gaitsim.dynamics import Model
 from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.patterns.symmetry import step_amplitudes
 from gaitsim.walking.balance import momentum_function
 from gaitsim.walking.footprints import heights_along
 
@@ -71,14 +71,14 @@ def ground_report(pattern: GaitPattern, model: Model, heights: ca.Function,
 def implied_force_harmonics(pattern: GaitPattern, model: Model) -> list[float]:
     """Step harmonics [body weights] of the vertical force that the pattern's motion needs from
     the ground on this body: Newton's law for its centre of mass, 1 + z_c'' / g, with the
-    pattern's own accelerations, over a stride (analysis/harmonics.py).  The measured motion
+    pattern's own accelerations, over a stride (patterns/symmetry.py).  The measured motion
     on rigid segments against the same subject's force plates says which of a walk's
     departures from the plates the pattern brings and which the walk adds (docs/walking.md)."""
     t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
     motion = [np.asarray(f(t), dtype=float).T for f in
               (pattern.value, pattern.velocity, pattern.acceleration)]
     com_acc = np.asarray(momentum_function(model).expand().map(SAMPLES)(*motion)[1])
-    return periodic_step_harmonics(1.0 + com_acc[2] / GRAVITY)
+    return step_amplitudes(1.0 + com_acc[2] / GRAVITY)
 
 
 def _depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
