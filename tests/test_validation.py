@@ -7,12 +7,12 @@ import shutil
 import numpy as np
 import pytest
 
-from gaitsim.analysis.harmonics import (HARMONICS, plates_step_harmonics, step_harmonics,
-                                       stride_time)
+from gaitsim.analysis.harmonics import plates_step_harmonics, step_harmonics, stride_time
 from gaitsim.analysis.validation import COMPONENTS, against_plates, stance_fraction
 from gaitsim.cli import main
 from gaitsim.common.physics import GRAVITY
 from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.patterns.symmetry import STEP_HARMONICS
 from gaitsim.simulate.result import Result
 
 PLATES = "opensim_subject01_treadmill/subject01_walk1_grf_15s.mot"
@@ -109,7 +109,7 @@ def test_validate_reports_the_step_harmonics(walked, capsys):
     assert "by harmonic of the step frequency" in capsys.readouterr().out
     steps = json.loads((walked / "grf_validation.json").read_text())["step_harmonics"]
     for side in ("simulated_bw", "measured_bw"):
-        assert len(steps[side]) == HARMONICS
+        assert len(steps[side]) == STEP_HARMONICS
         assert steps[side][0] == max(steps[side]) > 0.1
     assert steps["stride_s"]["measured"] == pytest.approx(1.2276, abs=1e-3)  # subject01's plates
     assert steps["stride_s"]["simulated"] == pytest.approx(1.2233, abs=2e-3)  # the pattern's

@@ -20,7 +20,6 @@ from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_file, check_folder, claim_folder, json_format
 from gaitsim.patterns import report
 from gaitsim.patterns.fit import DEFAULT_HARMONICS
-from gaitsim.patterns.forceplates import read_force_plates
 from gaitsim.patterns.pattern import FORMAT
 from gaitsim.patterns.trial import fit_trial
 from gaitsim.viz import residuals
@@ -91,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
         walk = Walk(pattern=trial.pattern)
         ground = walk.pattern.provenance["ground"]
         stance = walk.pattern.provenance.get("stance")
-        plates = harmonics.plates_step_harmonics(read_force_plates(args.grf)) if args.grf \
+        plates = harmonics.plates_step_harmonics(trial.plates) if trial.plates is not None \
             else None
         write_text(folder / GROUND_JSON, json.dumps(
             {**ground, "stance_fit": stance, "plates_force_harmonics_bw": plates}, indent=1,

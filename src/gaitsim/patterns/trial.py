@@ -16,7 +16,7 @@ from gaitsim.common.errors import InputError
 from gaitsim.patterns.clock import Clock, clock_from_events
 from gaitsim.patterns.events import Events, events_from_forces, events_from_kinematics
 from gaitsim.patterns.fit import DEFAULT_HARMONICS, fit_coefficients, residuals
-from gaitsim.patterns.forceplates import read_force_plates
+from gaitsim.patterns.forceplates import ForcePlates, read_force_plates
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import Kinematics, to_gaitsim
 from gaitsim.patterns.overground import estimate_belt_speed, is_treadmill, overground
@@ -26,7 +26,8 @@ from gaitsim.patterns.stature import estimate_height
 
 @dataclass(frozen=True)
 class FittedTrial:
-    """The pattern and what it was fitted to: pattern times s (s) and coordinates q (rad, m)."""
+    """The pattern and what it was fitted to: pattern times s (s) and coordinates q (rad, m),
+    and the force plates of the gait events (None: events from the kinematics)."""
 
     pattern: GaitPattern
     pattern_time: np.ndarray
@@ -34,6 +35,7 @@ class FittedTrial:
     events: Events
     clock: Clock
     warnings: tuple[str, ...] = ()  # where a file was read by its contents against its header
+    plates: ForcePlates | None = None
 
 
 def fit_trial(motion: str | Path, grf: str | Path | None = None,
@@ -59,7 +61,7 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
                           residuals(s, q, stored.period, stored.coefficients, kin.neutral))
     warnings = tuple(n for n in kin.notes if n.startswith(str(kin.path))) + (
         plates.warnings if plates else ())
-    return FittedTrial(pattern, s, q, events, clock, warnings)
+    return FittedTrial(pattern, s, q, events, clock, warnings, plates)
 
 
 def _check_harmonics(harmonics: int, kin: Kinematics, clock: Clock) -> None:

@@ -14,12 +14,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from gaitsim.body.skeleton import N_Q
 from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.common.physics import GRAVITY
 from gaitsim.dynamics import Model
 from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import step_amplitudes
-from gaitsim.walking.balance import momentum_function
 from gaitsim.walking.footprints import heights_along
 
 SAMPLES = 400  # per stride
@@ -74,11 +74,13 @@ def implied_force_harmonics(pattern: GaitPattern, model: Model) -> list[float]:
     pattern's own accelerations, over a stride (patterns/symmetry.py).  The measured motion
     on rigid segments against the same subject's force plates says which of a walk's
     departures from the plates the pattern brings and which the walk adds (docs/walking.md)."""
+    q, qdot, qddot = (ca.MX.sym(n, N_Q) for n in ("q", "qdot", "qddot"))
+    rise = model.biorbd.CoMddot(*(model.full_pose(v) for v in (q, qdot, qddot))).to_mx()[2]
+    rise_along = ca.Function("com_zddot", [q, qdot, qddot], [rise]).expand().map(SAMPLES)
     t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
     motion = [np.asarray(f(t), dtype=float).T for f in
               (pattern.value, pattern.velocity, pattern.acceleration)]
-    com_acc = np.asarray(momentum_function(model).expand().map(SAMPLES)(*motion)[1])
-    return step_amplitudes(1.0 + com_acc[2] / GRAVITY)
+    return step_amplitudes(1.0 + np.asarray(rise_along(*motion)).ravel() / GRAVITY)
 
 
 def _depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
