@@ -13,7 +13,7 @@ shipped searches used the trial: only a trial that none has seen measures validi
 sample.  Leaving each subject out of the searches (their gains and pads found again without
 it) is not done here: the shipped gains and pads are walked as they are.
 
-    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--json FILE]
+    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--json FILE]
 """
 
 from __future__ import annotations
@@ -63,14 +63,16 @@ SUBJECTS = (
 )
 
 
-def walked(trial: Trial, foot: str, duration: float, out: Path) -> dict:
-    """One subject's figures; its results folder and inverse dynamics under out."""
+def walked(trial: Trial, foot: str, duration: float, out: Path, adapt: bool = False) -> dict:
+    """One subject's figures; its results folder and inverse dynamics under out; with adapt
+    the pattern adapted to the body first (walk --adapt)."""
     fitted = gaitsim.fit_trial(trial.motion, trial.grf)
     stature = fitted.pattern.provenance["stature"]
     if trial.height is None and stature is None:
         raise SystemExit(f"{trial.name}: no complete stance to estimate its height from")
     height = trial.height or stature["height_m"]
-    walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot)
+    walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot,
+                        adapt=adapt)
     folder = ResultsFolder(out / "walk", FIGURES)
     run, summary = walk.run_to(folder, duration)
     ground = walk.pattern.provenance["ground"]
@@ -81,7 +83,8 @@ def walked(trial: Trial, foot: str, duration: float, out: Path) -> dict:
            "heel_height_at_measured_strike_mm": None if strike is None else
            -max(strike["heel_medial"], strike["heel_lateral"]),
            "stance_percent": ground["stance_percent"],
-           "measured_stance_percent": ground["measured_stance_percent"]}
+           "measured_stance_percent": ground["measured_stance_percent"],
+           "adaptation": walk.pattern.provenance.get("adaptation")}
     if run.status != "complete":
         return row
     try:
@@ -134,12 +137,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="each walk [s] (20)")
     parser.add_argument("--foot", choices=FOOT_MODELS, default=DEFAULT_FOOT)
+    parser.add_argument("--adapt", action="store_true", help="adapt each pattern to the body "
+                        "first, as walk --adapt does")
     parser.add_argument("--json", help="also write the rows as JSON here")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, trial in enumerate(SUBJECTS):
-            rows.append(walked(trial, args.foot, args.duration, Path(tmp) / str(i)))
+            rows.append(walked(trial, args.foot, args.duration, Path(tmp) / str(i),
+                              args.adapt))
             print(f"{trial.name}: {rows[-1]['status']}", flush=True)
     print(table(rows, args.duration))
     if args.json:

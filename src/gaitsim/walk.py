@@ -47,7 +47,9 @@ class Walk:
     act from outside (None: as params says; () none).  params are the reference body's, and
     are scaled to this one by dynamic similarity (gains, contact law, MTP spring;
     walking/scaling.py) unless scale_to_body is False.  balance: the trunk-sway correction of
-    the pattern (walking/balance.py).  fall: the stop condition (None: never).
+    the pattern (walking/balance.py); adapt: the measured motion adapted so that the feet meet
+    the ground at its gait events (walking/adaptation.py).  fall: the stop condition (None:
+    never).
     """
 
     def __init__(self, subject: Subject | str | Path | None = None,
@@ -55,7 +57,8 @@ class Walk:
                  params: ModelParameters | None = None, *, height: float | None = None,
                  mass: float | None = None, foot: str | None = None,
                  support: Iterable[str] | None = None,
-                 balance: bool = True, scale_to_body: bool = True, fall: Fall | None = Fall()):
+                 balance: bool = True, adapt: bool = False, scale_to_body: bool = True,
+                 fall: Fall | None = Fall()):
         subject = subject if isinstance(subject, Subject) else load_subject(subject)
         subject = with_foot(subject, foot)
         self.subject = subject = scale_subject(subject, height, mass)
@@ -63,7 +66,8 @@ class Walk:
         params = default_walk_parameters(subject.foot_model) if params is None else params
         if support is not None:
             params = replace(params, support=params.support.from_outside(support))
-        self.scale_to_body, self.balance, self.fall = scale_to_body, balance, fall
+        self.scale_to_body, self.balance, self.adapt, self.fall = (scale_to_body, balance, adapt,
+                                                                   fall)
         self.params = for_body(params, subject) if scale_to_body else params
         self.model = Model(subject)
 
@@ -82,7 +86,7 @@ class Walk:
         setup = parameter(name).scale(Setup(self.subject, self.params, settings), factor)
         if setup.subject is not self.subject:
             walk = Walk(setup.subject, self.measured, setup.params, balance=self.balance,
-                        scale_to_body=False, fall=self.fall)
+                        adapt=self.adapt, scale_to_body=False, fall=self.fall)
         else:
             walk = self._with(setup.params)
         return walk, setup.settings
@@ -104,7 +108,7 @@ class Walk:
     def pattern(self) -> GaitPattern:
         """The measured pattern fitted to this body (walking/fitting.py)."""
         return fit_to_subject(self.measured, self.model, self.params.contact.k,
-                              balance=self.balance)
+                              balance=self.balance, adapt=self.adapt)
 
     @cached_property
     def x0(self):

@@ -148,6 +148,7 @@ class Strides:
             "pattern_balance": getattr(pattern, "provenance", {}).get("balance"),
             "pattern_ground": getattr(pattern, "provenance", {}).get("ground"),
             "pattern_stance": getattr(pattern, "provenance", {}).get("stance"),
+            "pattern_adaptation": getattr(pattern, "provenance", {}).get("adaptation"),
         }
 
 
@@ -189,9 +190,21 @@ def format_summary(s: dict) -> str:
                      f"{f['misfit_rms_after_mm']:.1f} mm RMS off in double support (pattern: "
                      f"{f['misfit_rms_before_mm']:.1f} mm), ankle and knee changed by up to "
                      f"{f['correction_max_deg']:.1f} deg")
+    if s.get("pattern_adaptation"):
+        lines.append("pattern adapted to the body: " + format_adaptation(s["pattern_adaptation"]))
     if s.get("pattern_ground"):
         lines.append("pattern on this body: " + format_ground(s["pattern_ground"]))
     return "\n".join(lines)
+
+
+def format_adaptation(a: dict) -> str:
+    """How far the adaptation moved the pattern (walking/adaptation.py), in one line."""
+    moved = ", ".join(f"{name.rsplit('_', 1)[0].replace('_', ' ')} {a['max_deg'][name]:.1f}"
+                      for name in a["max_deg"])
+    heel, last = a["heel_at_strike_mm"], a["last_point_at_toe_off_mm"]
+    return (f"largest changes {moved} deg, trunk height {a['height_max_mm']:.1f} mm; at the "
+            f"measured heel strike the heel from {heel[0]:.1f} to {heel[1]:.1f} mm above the "
+            f"ground, at the measured toe-off the foot from {last[0]:.1f} to {last[1]:.1f} mm")
 
 
 def format_ground(g: dict) -> str:

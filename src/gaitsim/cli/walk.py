@@ -43,6 +43,10 @@ def add_parser(sub) -> None:
                       "(FX forward, FY left, FZ up) [N] at the hip-centre midpoint; repeatable")
     walk.add_argument("--no-balance", action="store_true", help="walk the pattern as measured, "
                       "without the trunk sway correction that centres the needed COP")
+    walk.add_argument("--adapt", action="store_true", help="adapt the pattern to the body "
+                      "first: the least change of the legs' sagittal angles and the trunk's "
+                      "height that puts the heel at the ground at the measured heel strike and "
+                      "the foot's last point at the measured toe-off (the pattern's gait events)")
     walk.add_argument("--replay", type=float, metavar="RATE", help="play the pattern RATE "
                       "times as fast (1.15: 15 %% faster, the same strides in less time)")
     options.add_gains(walk)
@@ -64,7 +68,8 @@ def command(args) -> int:
         pattern = load_pattern(pattern).replayed(args.replay)
     subject = _subject(args, pattern)
     walk = Walk(subject, pattern, options.params(args, subject),
-                support=options.support(args.support), balance=not args.no_balance)
+                support=options.support(args.support), balance=not args.no_balance,
+                adapt=args.adapt)
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
     status = report("walk", run, folder)

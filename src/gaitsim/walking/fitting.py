@@ -8,14 +8,16 @@ import casadi as ca
 import numpy as np
 
 from gaitsim.body.skeleton import index
+from gaitsim.common.errors import InputError
 from gaitsim.common.physics import GRAVITY
 from gaitsim.dynamics import Model
 from gaitsim.patterns.fit import fit_series
 from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import half_stride_later
 from gaitsim.walking.balance import balance_sway
+from gaitsim.walking.adaptation import adapted
 from gaitsim.walking.footprints import contact_heights, feet_down, heights_along
-from gaitsim.walking.ground import ground_report
+from gaitsim.walking.ground import ground_report, measured_stance
 from gaitsim.walking.stance import ground_stance
 from gaitsim.walking.start import TZ, static_penetration
 
@@ -24,7 +26,7 @@ SWING_WEIGHT = 0.05   # weight of the neutral (zero) inversion in swing against 
 
 
 def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 200,
-                   balance: bool = True) -> GaitPattern:
+                   balance: bool = True, adapt: bool = False) -> GaitPattern:
     """The pattern made to fit this model: feet flat, trunk balanced and at the right height.
 
     Measurements have no ankle inversion (a neutral pattern), but a sole tilted by the pelvis
@@ -36,8 +38,10 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     the lowest contact point has the static penetration.  On the toes foot the trailing leg is
     then fitted so that the feet share the weight in double support (stance.py; the report goes
     into the provenance under "stance"); the paper's foot keeps its pattern, on which the fit
-    does not validate better (docs/walking.md).  Where the result puts the feet against the
-    ground goes into the provenance under "ground" (ground.py).
+    does not validate better (docs/walking.md).  With ``adapt`` the motion is first changed as
+    little as possible so that the feet meet the ground at the pattern's gait events
+    (adaptation.py; the report goes into the provenance under "adaptation").  Where the result
+    puts the feet against the ground goes into the provenance under "ground" (ground.py).
     """
     t = np.linspace(0.0, pattern.period, samples, endpoint=False)
     heights = contact_heights(model)
@@ -52,6 +56,13 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
     coefficients[TZ, 0] -= lowest.mean() + static_penetration(model, k)
     placed = GaitPattern(pattern.period, coefficients, fitted.provenance, fitted.residuals)
     provenance = dict(fitted.provenance)
+    if adapt:
+        stance = measured_stance(pattern.provenance.get("events", {}), pattern.period)
+        if stance is None:
+            raise InputError("has no gait events (a heel strike and the toe-off after it) "
+                             "to adapt the motion to", where="pattern provenance.events")
+        placed, moved = adapted(placed, heights, static_penetration(model, k), stance)
+        provenance["adaptation"] = asdict(moved)
     if model.subject.foot_model == "toes":
         placed, report = ground_stance(placed, heights, model.subject.segment_mass * GRAVITY,
                                        k, samples)

@@ -1,0 +1,89 @@
+"""The trial put on our body (walking/adaptation.py): on each shipped trial with plates, the
+adapted pattern's feet meet the ground at the measured events, checked on the pattern itself
+(denser than the samples the adaptation saw), with the legs still symmetric and the change
+small."""
+
+import json
+import re
+
+import numpy as np
+import pytest
+
+import gaitsim
+from gaitsim.cli import main
+from gaitsim.body.skeleton import index
+from gaitsim.common.errors import InputError
+from gaitsim.patterns.symmetry import half_stride_later
+from gaitsim.walking.adaptation import HEEL, SAGITTAL, TOUCH
+from gaitsim.walking.footprints import HALF, contact_heights, heights_along
+from gaitsim.walking.ground import measured_stance
+from gaitsim.walking.start import static_penetration
+
+TRIALS = {  # motion, plates, mass [kg], height [m] (None: from its legs)
+    "subject01": ("opensim_subject01_treadmill/subject01_walk1_ik.mot",
+                  "opensim_subject01_treadmill/subject01_walk1_grf_15s.mot", 72.6, 1.8034),
+    "subject11": ("opensim_rajagopal_subject11_overground/walk_ik_coordinates.mot",
+                  "opensim_rajagopal_subject11_overground/grf_walk.mot", 85.0, None),
+    "falisse": ("falisse_subject1_overground/IK_gait_14_mtp.mot",
+                "falisse_subject1_overground/External_Loads_gait_14_mtp.xml", 62.0, None),
+    "uhlrich": ("uhlrich_subject1_treadmill/results_ik.sto",
+                "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None),
+}
+
+
+def _walk(trials, name, adapt=True):
+    motion, grf, mass, height = TRIALS[name]
+    fitted = gaitsim.fit_trial(trials / motion, trials / grf)
+    height = height or fitted.pattern.provenance["stature"]["height_m"]
+    return gaitsim.Walk(pattern=fitted.pattern, height=height, mass=mass, adapt=adapt)
+
+
+@pytest.mark.parametrize("name", sorted(TRIALS))
+def test_feet_meet_the_ground_at_the_measured_events(trials, name):
+    walk = _walk(trials, name)
+    pattern, heights = walk.pattern, contact_heights(walk.model)
+    stance = measured_stance(pattern.provenance["events"], pattern.period)
+    at = heights_along(heights, pattern.value(np.array([0.0, stance * pattern.period])))
+    assert abs(at[0, HEEL].min()) < 0.5e-3  # the heel touches at the heel strike
+    assert abs(at[1, :HALF].min()) < 0.5e-3  # the foot's last point at the toe-off
+    t = np.linspace(0.0, pattern.period, 1000, endpoint=False)
+    z = heights_along(heights, pattern.value(t))
+    deepest = static_penetration(walk.model, walk.params.contact.k) + TOUCH
+    assert z.min() > -deepest - 1e-3  # between the samples it saw, within 1 mm
+    report = pattern.provenance["adaptation"]
+    assert report["solver"] == "Solve_Succeeded"
+    assert abs(report["heel_at_strike_mm"][1]) < 0.5
+    assert max(report["max_deg"].values()) < 6.0  # a small change of the measured angles
+    for right in SAGITTAL:
+        left = right[:-2] + "_l"
+        assert np.allclose(pattern.coefficients[index(left)],
+                           half_stride_later(pattern.coefficients[index(right)]), atol=1e-12)
+
+
+def test_the_unadapted_heel_misses_the_strike(trials):
+    """Without the adaptation the shipped out-of-sample trial's heel is far from the ground at
+    its measured strike: the test above is not met by the measured motion alone."""
+    walk = _walk(trials, "falisse", adapt=False)
+    z = heights_along(contact_heights(walk.model), walk.pattern.value(np.array([0.0])))
+    assert z[0, HEEL].min() > 10e-3
+
+
+def test_walk_adapt_reports_the_change(tmp_path, trials, capsys):
+    motion, grf, _, _ = TRIALS["subject01"]
+    out = tmp_path / "adapted"
+    assert main(["walk", "--trial", str(trials / motion), "--grf", str(trials / grf),
+                 "--duration", "4.5", "--adapt", "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "pattern adapted to the body: largest changes hip flexion" in printed
+    assert re.search(r"at the measured heel strike the heel from \d+\.\d to [0-]\.0 mm above "
+                     "the ground", printed)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["walk"]["pattern_adaptation"]["solver"] == "Solve_Succeeded"
+
+
+def test_a_pattern_without_events_is_refused():
+    pattern = gaitsim.Walk().measured
+    events = dict(pattern.provenance, events={})
+    bare = type(pattern)(pattern.period, pattern.coefficients, events, pattern.residuals)
+    with pytest.raises(InputError, match="no gait events"):
+        gaitsim.Walk(pattern=bare, adapt=True).pattern
