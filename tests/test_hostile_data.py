@@ -163,6 +163,22 @@ def test_a_motion_with_an_angle_of_1e300_deg_exits_2_writing_nothing(tmp_path, t
     assert not out.exists()
 
 
+def test_a_knee_in_radians_among_degrees_is_refused(tmp_path, trials):
+    """One knee column in radians under inDegrees=yes (every other angle in degrees, as
+    OpenSim writes a coupled coordinate): refused by its column, not walked as a knee that
+    bends 1 deg."""
+    lines = (trials / IK).read_text().splitlines()
+    at = _names_at(lines)
+    k = lines[at].split().index("knee_angle_l")
+    for i in range(at + 1, len(lines)):
+        fields = lines[i].split()
+        fields[k] = repr(float(np.radians(float(fields[k]))))
+        lines[i] = "\t".join(fields)
+    path = tmp_path / "motion.mot"
+    path.write_text("\n".join(lines) + "\n")
+    _refused(lambda: fit_trial(path), path, "column 'knee_angle_l'")
+
+
 def test_negative_zeros_read_as_zeros(tmp_path, trials):
     path = tmp_path / "motion.mot"
     _edit(trials / IK, path, "hip_adduction_r", "-0.0", range(20))

@@ -74,6 +74,7 @@ def to_gaitsim(table: Table, ground_height: float = 0.0) -> Kinematics:
     joints = _joint_angles(table, cset)
     scale, note = _angle_scale(table, [*joints.values(), *(table.column(n) for n in PELVIS)])
     _check_plausible(table, scale)
+    _check_knees_in_degrees(table, scale)
     q = np.zeros((len(table.time), len(COORDINATES)))
     for name, values in joints.items():
         q[:, COORDINATES.index(name)] = scale * values
@@ -133,6 +134,24 @@ def _check_plausible(table: Table, scale: float) -> None:
             what = "the pelvis tilts or lists" if name in PELVIS else "a joint turns"
             table.check_within(name, JOINT_LIMIT / scale, unit, f"no further than half a turn "
                                f"either way {what}")
+
+
+def _check_knees_in_degrees(table: Table, scale: float) -> None:
+    """In a file of degrees, refuse a knee column that flexes over less than a full turn's
+    value in radians: a walking knee flexes some 60 deg, so that column holds radians among
+    degrees (OpenSim writes a coordinate that is not a plain rotation, a coupled one say,
+    unconverted) and would walk a knee that never bends."""
+    if scale == 1.0:
+        return
+    for side in SIDES:
+        name = f"knee_angle_{side}"
+        values = table.column(name)
+        span = float(np.ptp(values))
+        if span < FULL_TURN:
+            raise InputError(f"flexes over {span:.3g} only in a file of degrees, where a "
+                             "walking knee flexes some 60 deg: these look like radians among "
+                             "degrees (a coordinate OpenSim writes unconverted)",
+                             file=table.path, where=f"column {name!r}")
 
 
 def _lower_trunk(table: Table, cset: CoordinateSet, scale: float,
