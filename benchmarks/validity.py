@@ -13,7 +13,8 @@ shipped searches used the trial: only a trial that none has seen measures validi
 sample.  Leaving each subject out of the searches (their gains and pads found again without
 it) is not done here: the shipped gains and pads are walked as they are.
 
-    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--json FILE]
+    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--feedforward]
+        [--json FILE]
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import gaitsim
+from gaitsim.analysis.feedforward import trial_feedforward
 from gaitsim.analysis.validation import VALIDATE_SKIP
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.reports.inverse import inverse_dynamics
@@ -63,9 +65,11 @@ SUBJECTS = (
 )
 
 
-def walked(trial: Trial, foot: str, duration: float, out: Path, adapt: bool = False) -> dict:
+def walked(trial: Trial, foot: str, duration: float, out: Path, adapt: bool = False,
+           feedforward: bool = False) -> dict:
     """One subject's figures; its results folder and inverse dynamics under out; with adapt
-    the pattern adapted to the body first (walk --adapt)."""
+    the pattern adapted to the body first (walk --adapt), with feedforward the driving torques
+    carrying the trial's inverse dynamics (walk --feedforward)."""
     fitted = gaitsim.fit_trial(trial.motion, trial.grf)
     stature = fitted.pattern.provenance["stature"]
     if trial.height is None and stature is None:
@@ -73,6 +77,10 @@ def walked(trial: Trial, foot: str, duration: float, out: Path, adapt: bool = Fa
     height = trial.height or stature["height_m"]
     walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot,
                         adapt=adapt)
+    if feedforward:
+        walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot,
+                            adapt=adapt, feedforward=trial_feedforward(
+                                fitted, trial.motion, trial.grf, walk.subject))
     folder = ResultsFolder(out / "walk", FIGURES)
     run, summary = walk.run_to(folder, duration)
     ground = walk.pattern.provenance["ground"]
@@ -139,13 +147,15 @@ def main() -> None:
     parser.add_argument("--foot", choices=FOOT_MODELS, default=DEFAULT_FOOT)
     parser.add_argument("--adapt", action="store_true", help="adapt each pattern to the body "
                         "first, as walk --adapt does")
+    parser.add_argument("--feedforward", action="store_true", help="the driving torques carry "
+                        "each trial's inverse dynamics, as walk --feedforward does")
     parser.add_argument("--json", help="also write the rows as JSON here")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, trial in enumerate(SUBJECTS):
             rows.append(walked(trial, args.foot, args.duration, Path(tmp) / str(i),
-                              args.adapt))
+                              args.adapt, args.feedforward))
             print(f"{trial.name}: {rows[-1]['status']}", flush=True)
     print(table(rows, args.duration))
     if args.json:

@@ -31,6 +31,7 @@ def _noisy_cut(source, out, seed):
     return out
 
 
+@pytest.mark.acceptance
 @pytest.mark.parametrize("adapt", [False, True])
 def test_one_noisy_stride_walks_20_s(trials, tmp_path, adapt):
     motion = _noisy_cut(trials / MOTION, tmp_path / "noisy.mot", seed=1)

@@ -19,6 +19,7 @@ from typing import Iterable
 from gaitsim.analysis.gait import Strides, summary
 from gaitsim.body.subject import Subject, load_subject, scale_subject, with_foot
 from gaitsim.common.physics import GRAVITY
+from gaitsim.control.feedforward import FeedForward
 from gaitsim.control.push import Push
 from gaitsim.dynamics import CompiledModel, Model, ModelParameters, compile_model
 from gaitsim.patterns import load_pattern
@@ -48,8 +49,9 @@ class Walk:
     are scaled to this one by dynamic similarity (gains, contact law, MTP spring;
     walking/scaling.py) unless scale_to_body is False.  balance: the trunk-sway correction of
     the pattern (walking/balance.py); adapt: the measured motion adapted so that the feet meet
-    the ground at its gait events (walking/adaptation.py).  fall: the stop condition (None:
-    never).
+    the ground at its gait events (walking/adaptation.py).  feedforward: torques the driving
+    torques carry beside their feedback, on this body (control/feedforward.py; a trial's own
+    inverse dynamics: analysis/feedforward.py).  fall: the stop condition (None: never).
     """
 
     def __init__(self, subject: Subject | str | Path | None = None,
@@ -57,7 +59,8 @@ class Walk:
                  params: ModelParameters | None = None, *, height: float | None = None,
                  mass: float | None = None, foot: str | None = None,
                  support: Iterable[str] | None = None,
-                 balance: bool = True, adapt: bool = False, scale_to_body: bool = True,
+                 balance: bool = True, adapt: bool = False,
+                 feedforward: FeedForward | None = None, scale_to_body: bool = True,
                  fall: Fall | None = Fall()):
         subject = subject if isinstance(subject, Subject) else load_subject(subject)
         subject = with_foot(subject, foot)
@@ -69,6 +72,8 @@ class Walk:
         self.scale_to_body, self.balance, self.adapt, self.fall = (scale_to_body, balance, adapt,
                                                                    fall)
         self.params = for_body(params, subject) if scale_to_body else params
+        if feedforward is not None:  # this body's torques: not scaled
+            self.params = replace(self.params, feedforward=feedforward)
         self.model = Model(subject)
 
     def varied(self, params: ModelParameters) -> Walk:

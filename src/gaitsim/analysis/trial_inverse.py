@@ -87,11 +87,12 @@ def low_pass(t: np.ndarray, values: np.ndarray, cutoff: float) -> np.ndarray:
 
 def measured_inverse(motion: str | Path = DEFAULT_MOTION, grf: str | Path = DEFAULT_PLATES,
                      mass: float = DEFAULT_MASS, height: float = DEFAULT_HEIGHT,
-                     foot: str | None = None, filtering: Filtering = Filtering()
-                     ) -> MeasuredInverse:
+                     foot: str | None = None, filtering: Filtering = Filtering(),
+                     subject: Subject | None = None) -> MeasuredInverse:
     """The inverse dynamics of a measured trial (OpenSim motion and per-foot GRF files), on the
     average male scaled to the subject's height [m] and mass [kg], with the given foot model
-    (toes: the MTPs held at 0, the plates' wrench on the rear foot)."""
+    (toes: the MTPs held at 0, the plates' wrench on the rear foot), or on ``subject`` as it
+    is where one is given."""
     plates = read_force_plates(grf)
     if plates.forces is None or plates.cop is None:
         raise InputError("needs each foot's three force components, centre of pressure (_px, "
@@ -103,7 +104,8 @@ def measured_inverse(motion: str | Path = DEFAULT_MOTION, grf: str | Path = DEFA
                          f"record ({plates.time[0]:g}-{plates.time[-1]:g} s); at least "
                          f"{MIN_SAMPLES} are needed", file=kin.path, where="time")
     t = kin.time[inside]
-    subject = scale_subject(with_foot(load_subject(None), foot), height, mass)
+    if subject is None:
+        subject = scale_subject(with_foot(load_subject(None), foot), height, mass)
     model = Model(subject)
     q = np.zeros((len(t), model.n_q))
     q[:, :N_Q] = low_pass(t, _unwrapped(kin.q[inside]), filtering.motion_cutoff)

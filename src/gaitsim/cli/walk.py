@@ -6,8 +6,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from gaitsim.analysis.feedforward import trial_feedforward
 from gaitsim.analysis.gait import format_summary
 from gaitsim.analysis.validation import VALIDATE_SKIP
+from gaitsim.body.skeleton import REVOLUTE_NAMES
 from gaitsim.body.subject import load_subject
 from gaitsim.cli import options
 from gaitsim.cli.validate import validated
@@ -47,6 +51,9 @@ def add_parser(sub) -> None:
                       "first: the least change of the legs' sagittal angles and the trunk's "
                       "height that puts the heel at the ground at the measured heel strike and "
                       "the foot's last point at the measured toe-off (the pattern's gait events)")
+    walk.add_argument("--feedforward", action="store_true", help="with --trial and --grf: "
+                      "the driving torques carry the trial's own inverse dynamics (its joint "
+                      "moments on this body, over the pattern's stride) beside their feedback")
     walk.add_argument("--replay", type=float, metavar="RATE", help="play the pattern RATE "
                       "times as fast (1.15: 15 %% faster, the same strides in less time)")
     options.add_gains(walk)
@@ -63,13 +70,13 @@ def command(args) -> int:
                          f"{VALIDATE_SKIP:g} s: give more than that", where="--duration")
     extra = (TRIAL_FILES + VALIDATION) if args.trial else ()
     folder = ResultsFolder(args.out or "results/walk", FIGURES + extra, "--out")
-    pattern = _pattern(args)
+    pattern, fitted = _pattern(args)
     if args.replay is not None:
         pattern = load_pattern(pattern).replayed(args.replay)
     subject = _subject(args, pattern)
     walk = Walk(subject, pattern, options.params(args, subject),
                 support=options.support(args.support), balance=not args.no_balance,
-                adapt=args.adapt)
+                adapt=args.adapt, feedforward=_feedforward(args, fitted, subject))
     run, walked = walk.run_to(folder, duration, settings, progress=not args.quiet, pushes=pushes)
     print(format_summary(walked))
     status = report("walk", run, folder)
@@ -81,7 +88,8 @@ def command(args) -> int:
 
 
 def _pattern(args):
-    """--pattern, or the pattern fitted to --trial (--grf: its force plates), or None."""
+    """--pattern, or the pattern fitted to --trial (--grf: its force plates), or None; and the
+    fitted trial (None without --trial)."""
     if args.trial and args.pattern:
         raise InputError("--trial and --pattern exclude each other", where="--trial")
     if args.grf and not args.trial:
@@ -90,8 +98,25 @@ def _pattern(args):
         trial = fit_trial(args.trial, args.grf)
         for warning in trial.warnings:
             print(f"gaitsim walk: warning: {warning}", file=sys.stderr)
-        return trial.pattern
-    return args.pattern
+        return trial.pattern, trial
+    return args.pattern, None
+
+
+def _feedforward(args, fitted, subject):
+    """The trial's own inverse dynamics as the driving torques' feedforward (--feedforward)."""
+    if not args.feedforward:
+        return None
+    if fitted is None or args.grf is None:
+        raise InputError("needs --trial and --grf: the inverse dynamics of the trial walked",
+                         where="--feedforward")
+    if args.replay is not None:
+        raise InputError("the trial's torques belong to its own speed: not with --replay",
+                         where="--feedforward")
+    feedforward = trial_feedforward(fitted, args.trial, args.grf, subject)
+    largest = np.abs(np.asarray(feedforward.coefficients)).sum(axis=1)
+    print(f"gaitsim walk: feedforward: the trial's joint moments on this body, up to "
+          f"{largest.max():.0f} N m ({REVOLUTE_NAMES[int(np.argmax(largest))]})", file=sys.stderr)
+    return feedforward
 
 
 def _subject(args, pattern):

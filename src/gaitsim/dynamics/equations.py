@@ -15,7 +15,7 @@ from pathlib import Path
 import casadi as ca
 
 from gaitsim.body.biomod import biomod_text, marker_names
-from gaitsim.body.skeleton import JOINTS, N_Q, N_ROOT, ROOT, SIDES, coordinates
+from gaitsim.body.skeleton import JOINTS, N_Q, N_REVOLUTES, N_ROOT, ROOT, SIDES, coordinates
 from gaitsim.body.subject import CONTACT_POINTS, N_POINTS, POINTS_PER_FOOT, Subject
 from gaitsim.body.toes import BALL_POINTS, HEEL_POINTS, TOE_POINTS
 from gaitsim.contact import padded_law, point_force, spin_moment
@@ -141,7 +141,7 @@ class Model:
         offsets = target_offsets(q, target[ROOT] - q[ROOT], dtarget[ROOT] - qdot[ROOT], weights,
                                  b["stabilisers"], ca.vertcat(*[c[1] for c in centres]))
         drive = driving_torque(q[JOINTS], qdot[JOINTS], target[JOINTS] + offsets, dtarget[JOINTS],
-                               b["kappa"], b["nu"])
+                               b["kappa"], b["nu"]) + feedforward(t, b)
         law = supporting_wrench(q[ROOT], qdot[ROOT], target[ROOT], dtarget[ROOT], b["psi"],
                                 b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
@@ -271,6 +271,12 @@ def targets(t, b: dict):
     """The pattern's targets and their rates (21 each) at time t0 + t."""
     coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
     return fourier_targets(b["t0"] + t, b["period"], coefficients)
+
+
+def feedforward(t, b: dict):
+    """The driving torques' feedforward (15) at time t0 + t (control/feedforward.py)."""
+    coefficients = ca.reshape(b["feedforward"], 2 + 2 * N_HARMONICS_MAX, N_REVOLUTES).T
+    return fourier_targets(b["t0"] + t, b["period"], coefficients)[0]
 
 
 def foot_fz(forces):

@@ -49,6 +49,7 @@ class Layout:
         ("mtp", _size(MtpJoint)), ("heel", _size(HeelPad)), ("ball", _size(BallPad)),
         ("toe", _size(ToePad)), ("patch", _size(SolePatches)), ("t0", 1), ("period", 1),
         ("pattern", N_Q * (2 + 2 * N_HARMONICS_MAX)),
+        ("feedforward", N_REVOLUTES * (2 + 2 * N_HARMONICS_MAX)),
     )
 
     @property

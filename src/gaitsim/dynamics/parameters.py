@@ -11,6 +11,7 @@ import numpy as np
 from gaitsim.body.skeleton import N_Q
 from gaitsim.contact import BallPad, ContactParameters, HeelPad, SolePatches, ToePad
 from gaitsim.control.driving import DrivingTorques
+from gaitsim.control.feedforward import FeedForward
 from gaitsim.control.stabilisers import Stabilisers
 from gaitsim.control.support import SupportingWrench
 from gaitsim.control.toes import MtpJoint
@@ -28,7 +29,8 @@ class Pattern(Protocol):
 class ModelParameters:
     """Everything of a run that enters p: contact law, driving torques, supporting wrench,
     stabilisers, the toes' MTP joints (used by the toes foot only), the heel, ball and toe pads
-    and the sole patches (used by the heelpad foot only)."""
+    and the sole patches (used by the heelpad foot only), and the driving torques' feedforward
+    (none by default)."""
 
     contact: ContactParameters = field(default_factory=ContactParameters)
     driving: DrivingTorques = field(default_factory=DrivingTorques)
@@ -40,6 +42,7 @@ class ModelParameters:
     ball: BallPad = field(default_factory=BallPad)
     toe: ToePad = field(default_factory=ToePad)
     patch: SolePatches = field(default_factory=SolePatches)
+    feedforward: FeedForward = field(default_factory=FeedForward)
 
 
 def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
@@ -61,5 +64,6 @@ def pack_parameters(params: ModelParameters, pattern: Pattern, t0: float = 0.0,
         stabilisers=params.stabilisers.as_list(), push=push, mtp=params.mtp.as_list(),
         heel=params.heel.as_list(), ball=params.ball.as_list(), toe=params.toe.as_list(),
         patch=params.patch.as_list(), t0=t0,
+        feedforward=params.feedforward.padded(N_HARMONICS_MAX).ravel(),
         period=pattern.period, pattern=padded.ravel())
 
