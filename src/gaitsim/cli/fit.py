@@ -43,8 +43,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--grf", metavar="GRF",
                         help="per-foot ground reaction forces for the gait events "
                              "(default: events from the kinematics)")
-    parser.add_argument("--harmonics", metavar="N", type=int, default=DEFAULT_HARMONICS,
-                        help=f"number of Fourier harmonics (default {DEFAULT_HARMONICS})")
+    parser.add_argument("--harmonics", metavar="N", type=int,
+                        help="number of Fourier harmonics (default: as many as the kinematics' "
+                             "low-pass cut-off allows, by Winter's residual analysis, at most "
+                             f"{DEFAULT_HARMONICS})")
     parser.add_argument("--belt-speed", metavar="M_PER_S", type=float,
                         help="treadmill belt speed in m/s (default: estimated on a treadmill)")
     parser.add_argument("--out", metavar="PATTERN.json", default="pattern.json",
@@ -85,6 +87,11 @@ def run(args: argparse.Namespace) -> int:
           f"({trial.clock.strides:g} strides) fitted, "
           f"{trial.pattern.harmonics} harmonics, belt speed {belt['m_per_s']:.3f} m/s "
           f"({belt['how']})")
+    low = trial.pattern.provenance["low_pass"]
+    print(f"the kinematics' cut-off by residual analysis: {low['cutoff_hz']:.1f} Hz "
+          f"(sampled at {low['sampling_hz']:.0f} Hz); the series' {low['harmonics']} harmonics "
+          f"keep up to {low['series_cutoff_hz']:.1f} Hz"
+          + ("" if low["harmonics_chosen"] else " (--harmonics)"))
     stature = trial.pattern.provenance["stature"]
     if stature is not None:
         print(f"the subject's height, {stature['how']}: {stature['height_m']:.2f} m")
@@ -108,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
 def _numbers(args: argparse.Namespace) -> None:
     """--harmonics and --belt-speed within what any trial allows, before the trial is read
     (fit_trial then checks the harmonics against the samples of the trial's stride)."""
-    if not 1 <= args.harmonics <= MAX_HARMONICS:
+    if args.harmonics is not None and not 1 <= args.harmonics <= MAX_HARMONICS:
         raise InputError(f"must be a whole number from 1 to {MAX_HARMONICS}, got "
                          f"{args.harmonics}", where="--harmonics")
     speed = args.belt_speed

@@ -15,7 +15,8 @@ import numpy as np
 from gaitsim.common.errors import InputError, shown
 from gaitsim.patterns.clock import Clock, clock_from_events
 from gaitsim.patterns.events import Events, events_from_forces, events_from_kinematics
-from gaitsim.patterns.fit import DEFAULT_HARMONICS, fit_coefficients, residuals
+from gaitsim.patterns.cutoff import chosen_harmonics, residual_cutoff
+from gaitsim.patterns.fit import fit_coefficients, residuals
 from gaitsim.patterns.forceplates import ForcePlates, read_force_plates
 from gaitsim.patterns.measurements import read_table
 from gaitsim.patterns.opensim import Kinematics, to_gaitsim
@@ -39,13 +40,18 @@ class FittedTrial:
 
 
 def fit_trial(motion: str | Path, grf: str | Path | None = None,
-              harmonics: int = DEFAULT_HARMONICS, belt_speed: float | None = None) -> FittedTrial:
-    """Fit a pattern to a motion file (and its per-foot GRF file); belt_speed in m/s."""
+              harmonics: int | None = None, belt_speed: float | None = None) -> FittedTrial:
+    """Fit a pattern to a motion file (and its per-foot GRF file); belt_speed in m/s.  Without
+    ``harmonics``, as many as the kinematics' cut-off allows (cutoff.py), at most
+    DEFAULT_HARMONICS; the cut-off goes into the provenance under "low_pass"."""
     plates = read_force_plates(grf) if grf is not None else None
     ground = plates.ground_height if plates else 0.0
     kin = to_gaitsim(read_table(motion), ground_height=ground)
     events = events_from_forces(plates) if plates else events_from_kinematics(kin)
     clock = clock_from_events(events, kin)
+    cutoff = residual_cutoff(kin.time, kin.q, kin.neutral)
+    chosen = harmonics is None
+    harmonics = chosen_harmonics(cutoff, clock.period) if chosen else harmonics
     _check_harmonics(harmonics, kin, clock)
     treadmill = is_treadmill(kin)
     belt = _belt(kin, events, belt_speed, treadmill)
@@ -54,8 +60,11 @@ def fit_trial(motion: str | Path, grf: str | Path | None = None,
     inside = (kin.time >= clock.window[0]) & (kin.time <= clock.window[1])
     s, q = clock.pattern_time(kin.time[inside]), kin.q[inside]
     coefficients = fit_coefficients(s, q, clock.period, harmonics, kin.neutral)
+    low_pass = {"cutoff_hz": cutoff.hz, "sampling_hz": cutoff.sampling_hz,
+                "harmonics": harmonics, "series_cutoff_hz": harmonics / clock.period,
+                "harmonics_chosen": chosen}
     provenance = _provenance(motion, grf, kin, events, clock, belt, frame, ground) | {
-        "stature": stature}
+        "stature": stature, "low_pass": low_pass}
     stored = GaitPattern(clock.period, coefficients, provenance).as_stored()
     pattern = GaitPattern(stored.period, stored.coefficients, stored.provenance,
                           residuals(s, q, stored.period, stored.coefficients, kin.neutral))
