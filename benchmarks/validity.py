@@ -9,12 +9,12 @@ drift, how high the fitted pattern holds the heel (its lower point) at the measu
 and how long a foot is down (against the plates), the vertical force's largest difference, RMSE and r per foot and
 the fore-aft RMSE against its plates (`gaitsim validate`), and the right leg's joint moments' r
 against the trial's inverse dynamics (`gaitsim inverse`).  The column "seen" says which of the
-shipped searches used the trial: only a trial that none has seen measures validity out of
-sample.  Leaving each subject out of the searches (their gains and pads found again without
-it) is not done here: the shipped gains and pads are walked as they are.
+searches used the trial: only a trial that none has seen measures validity out of sample.
+With --gains, the gains of another search: benchmarks/gains/ holds searches that left a subject
+out (each file says how it was found), so that subject is walked on gains that never saw it.
 
     python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--feedforward]
-        [--json FILE]
+        [--gains FILE] [--json FILE]
 """
 
 from __future__ import annotations
@@ -29,10 +29,12 @@ import gaitsim
 from gaitsim.analysis.feedforward import trial_feedforward
 from gaitsim.analysis.validation import VALIDATE_SKIP
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
+from gaitsim.control.tuned import read_gains
 from gaitsim.reports.inverse import inverse_dynamics
 from gaitsim.reports.validation import NothingToCompare, validate_folder
 from gaitsim.results.folder import ResultsFolder
 from gaitsim.walk import FIGURES
+from gaitsim.walking.gains import walk_parameters
 
 TRIALS = Path(gaitsim.__file__).parent / "data" / "trials"
 JOINTS = ("hip_flexion_r", "knee_flexion_r", "ankle_dorsiflexion_r")
@@ -46,6 +48,21 @@ class Trial:
     mass: float  # kg, as the trial states it
     height: float | None  # m, as the trial states it (None: estimated from its legs)
     seen: str  # which shipped search used it
+
+    def seen_by(self, gains: Path | None) -> str:
+        """Which searches used this trial: the shipped ones (gains None), or the pads' and the
+        search of a tuned-gains file, from its settings (its --patterns name the trials they
+        were fitted to; every search walks the default pattern, subject01's)."""
+        if gains is None:
+            return self.seen
+        settings = json.loads(gains.read_text())["method"]["settings"]
+        folder = self.motion.parent.name
+        used = [f"its pattern: {gains.name}'s tune"] if (
+            folder == "opensim_subject01_treadmill"
+            or any(folder in p for p in settings.get("patterns", []))) else []
+        if folder == "opensim_subject01_treadmill":
+            used.append("its plates: the heelpad pads")
+        return "; ".join(used) or "nothing"
 
 
 SUBJECTS = (
@@ -65,27 +82,44 @@ SUBJECTS = (
 )
 
 
-def walked(trial: Trial, foot: str, duration: float, out: Path, adapt: bool = False,
-           feedforward: bool = False) -> dict:
-    """One subject's figures; its results folder and inverse dynamics under out; with adapt
-    the pattern adapted to the body first (walk --adapt), with feedforward the driving torques
-    carrying the trial's inverse dynamics (walk --feedforward)."""
+@dataclass(frozen=True)
+class Variant:
+    """How every trial is walked: the foot, the pattern adapted first (walk --adapt), the driving
+    torques carrying the trial's inverse dynamics (walk --feedforward), the gains of a
+    tuned-gains file (walk --gains; None: the foot's shipped gains)."""
+
+    foot: str = DEFAULT_FOOT
+    adapt: bool = False
+    feedforward: bool = False
+    gains: Path | None = None
+
+    def params(self):
+        """The walk's parameters for the reference body (None: the foot's default walk)."""
+        if self.gains is None:
+            return None
+        return walk_parameters(read_gains(self.gains)[0], self.foot)
+
+
+def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
+    """One subject's figures, walked as ``variant`` says; its results folder and inverse
+    dynamics under out."""
     fitted = gaitsim.fit_trial(trial.motion, trial.grf)
     stature = fitted.pattern.provenance["stature"]
     if trial.height is None and stature is None:
         raise SystemExit(f"{trial.name}: no complete stance to estimate its height from")
     height = trial.height or stature["height_m"]
-    walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot,
-                        adapt=adapt)
-    if feedforward:
-        walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, foot=foot,
-                            adapt=adapt, feedforward=trial_feedforward(
-                                fitted, trial.motion, trial.grf, walk.subject))
+    def walk_with(feedforward=None):
+        return gaitsim.Walk(pattern=fitted.pattern, params=variant.params(), height=height,
+                            mass=trial.mass, foot=variant.foot, adapt=variant.adapt,
+                            feedforward=feedforward)
+    walk = walk_with()
+    if variant.feedforward:
+        walk = walk_with(trial_feedforward(fitted, trial.motion, trial.grf, walk.subject))
     folder = ResultsFolder(out / "walk", FIGURES)
     run, summary = walk.run_to(folder, duration)
     ground = walk.pattern.provenance["ground"]
     strike = ground.get("at_measured_heel_strike_mm")  # the heel points' depths, as fit reports
-    row = {"subject": trial.name, "seen": trial.seen, "height_m": height, "mass_kg": trial.mass,
+    row = {"subject": trial.name, "seen": trial.seen_by(variant.gains), "height_m": height, "mass_kg": trial.mass,
            "status": run.status, "walked_s": folder.t_span[1] - folder.t_span[0],
            "lateral_drift_m": summary["lateral_drift_m"],
            "heel_height_at_measured_strike_mm": None if strike is None else
@@ -149,13 +183,16 @@ def main() -> None:
                         "first, as walk --adapt does")
     parser.add_argument("--feedforward", action="store_true", help="the driving torques carry "
                         "each trial's inverse dynamics, as walk --feedforward does")
+    parser.add_argument("--gains", type=Path, help="a tuned-gains file of `gaitsim tune` "
+                        "(default: the foot's shipped gains); the column seen says which "
+                        "trials its search walked")
     parser.add_argument("--json", help="also write the rows as JSON here")
     args = parser.parse_args()
+    variant = Variant(args.foot, args.adapt, args.feedforward, args.gains)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, trial in enumerate(SUBJECTS):
-            rows.append(walked(trial, args.foot, args.duration, Path(tmp) / str(i),
-                              args.adapt, args.feedforward))
+            rows.append(walked(trial, variant, args.duration, Path(tmp) / str(i)))
             print(f"{trial.name}: {rows[-1]['status']}", flush=True)
     print(table(rows, args.duration))
     if args.json:
