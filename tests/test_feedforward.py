@@ -49,6 +49,8 @@ def test_feedforward_rows_are_checked():
         FeedForward(((1.0, 0.0),))
     with pytest.raises(InputError, match="finite"):
         FeedForward(tuple((float("nan"), 0.0) for _ in REVOLUTE_NAMES))
+    with pytest.raises(InputError, match="slope"):
+        FeedForward(tuple((0.0, 1.0) for _ in REVOLUTE_NAMES))
     assert FeedForward().padded(N_HARMONICS_MAX).shape == (15, 2 + 2 * N_HARMONICS_MAX)
     assert not FeedForward().padded(2).any()
 

@@ -4,9 +4,10 @@ its PD feedback,
     M = M0(t) + kappa (phi0 + offset - phi) + nu (dphi0 - dphi),
 
 M0 a periodic Fourier series of the pattern's time, on the pattern's period, with the rows
-[c0, v, a_1..a_N, b_1..b_N] of a gait pattern (v zero), in N m.  With the torques a walk needs
-carried by M0, the feedback has only the departures to correct (walking/feedforward.py finds
-M0 from a walk).  None by default: the paper's actuators.
+[c0, v, a_1..a_N, b_1..b_N] of a gait pattern (v zero: a torque does not grow with time), in
+N m.  With the torques a walk needs carried by M0, the feedback has only the departures to
+correct (analysis/feedforward.py finds M0 in a trial's inverse dynamics).  None by default:
+the paper's actuators.
 """
 
 from __future__ import annotations
@@ -38,6 +39,9 @@ class FeedForward:
         if not np.all(np.isfinite(rows)) or np.abs(rows).sum(axis=1).max() > TORQUE_LIMIT:
             raise InputError(f"must be finite, each series within {TORQUE_LIMIT:g} N m",
                              where="feedforward.coefficients")
+        if np.any(rows[:, 1]):
+            raise InputError("must have no slope v: a torque of the stride does not grow with "
+                             "time", where="feedforward.coefficients")
 
     def padded(self, n_max: int) -> np.ndarray:
         """The rows zero-padded to n_max harmonics: (15, 2 + 2 n_max); zeros for none."""

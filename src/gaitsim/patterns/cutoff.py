@@ -3,12 +3,13 @@
 
 For each measured angle, the RMS residual R(fc) between the signal and the signal low-passed
 at fc (second-order Butterworth, forwards and backwards) falls with fc towards a straight line,
-the noise's share, over the upper frequencies tried (NOISE_BAND of HIGHEST, well above
-walking's 6-10 Hz whatever the sampling rate); the line's
-value at 0 Hz estimates the noise's RMS, and the cut-off is the lowest fc whose residual is no
-larger: below it, signal is lost; above it, noise kept.  The trial's cut-off is the median of
-its angles'.  The pattern's Fourier series is itself a low-pass at N / T (N harmonics, stride T),
-so fit_trial takes as many harmonics as the cut-off allows, at most DEFAULT_HARMONICS.
+the noise's share, over the upper half (NOISE_BAND) of the cut-offs tried, which end at the
+lower of 0.9 Nyquist and 30 Hz (HIGHEST), well above walking's 6-10 Hz whatever the sampling
+rate.  The line's value at 0 Hz estimates the noise's RMS, and the cut-off is the lowest fc
+whose residual is no larger: below it, signal is lost; above it, noise kept.  The trial's
+cut-off is the median of its angles'.  The pattern's Fourier series is itself a low-pass at
+N / T (N harmonics, stride T), so fit_trial takes as many harmonics as the cut-off allows, at
+most DEFAULT_HARMONICS.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 from gaitsim.body.skeleton import COORDINATES
 from gaitsim.patterns.fit import DEFAULT_HARMONICS
 
-HIGHEST = (0.9, 30.0)  # the highest cut-off tried: this share of the Nyquist frequency, or Hz
+HIGHEST = (0.9, 30.0)  # the highest cut-off tried: the lower of this share of Nyquist and Hz
 NOISE_BAND = 0.5       # the residual above this share of the highest is taken as noise
 STEP = 0.5             # Hz between the cut-offs tried
 LOWEST = 1.0           # Hz: the lowest cut-off tried

@@ -14,8 +14,8 @@ from gaitsim.dynamics import Model
 from gaitsim.patterns.fit import fit_series
 from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import half_stride_later
-from gaitsim.walking.balance import balance_sway
 from gaitsim.walking.adaptation import adapted
+from gaitsim.walking.balance import balance_sway
 from gaitsim.walking.footprints import contact_heights, feet_down, heights_along
 from gaitsim.walking.ground import ground_report, measured_stance
 from gaitsim.walking.stance import ground_stance
