@@ -20,6 +20,7 @@ out (each file says how it was found), so that subject is walked on gains that n
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import tempfile
 from dataclasses import dataclass
@@ -51,18 +52,29 @@ class Trial:
 
     def seen_by(self, gains: Path | None) -> str:
         """Which searches used this trial: the shipped ones (gains None), or the pads' and the
-        search of a tuned-gains file, from its settings (its --patterns name the trials they
-        were fitted to; every search walks the default pattern, subject01's)."""
+        search of a tuned-gains file, from its settings (its --patterns, each a pattern file
+        whose provenance names the motion fitted; every search walks the default pattern,
+        subject01's)."""
         if gains is None:
             return self.seen
-        settings = json.loads(gains.read_text())["method"]["settings"]
-        folder = self.motion.parent.name
-        used = [f"its pattern: {gains.name}'s tune"] if (
-            folder == "opensim_subject01_treadmill"
-            or any(folder in p for p in settings.get("patterns", []))) else []
-        if folder == "opensim_subject01_treadmill":
+        default = self.motion.parent.name == "opensim_subject01_treadmill"
+        patterns = json.loads(gains.read_text())["method"]["settings"].get("patterns", [])
+        fitted = [_fitted_to(p.split("@")[0].split(" (")[0], self.motion) for p in patterns]
+        used = [f"its pattern: {gains.name}'s tune"] if default or True in fitted else []
+        if None in fitted:
+            used.append("perhaps: a pattern file of the search is not here to read")
+        if default:
             used.append("its plates: the heelpad pads")
         return "; ".join(used) or "nothing"
+
+
+def _fitted_to(pattern: str, motion: Path) -> bool | None:
+    """Whether a pattern file was fitted to this motion (by its SHA-256); None: not readable."""
+    try:
+        provenance = json.loads(Path(pattern).read_text())["provenance"]
+    except (OSError, ValueError, KeyError):
+        return None
+    return provenance["motion"]["sha256"] == hashlib.sha256(motion.read_bytes()).hexdigest()
 
 
 SUBJECTS = (
