@@ -87,3 +87,12 @@ def test_a_pattern_without_events_is_refused():
     bare = type(pattern)(pattern.period, pattern.coefficients, events, pattern.residuals)
     with pytest.raises(InputError, match="no gait events"):
         gaitsim.Walk(pattern=bare, adapt=True).pattern
+
+
+def test_tune_adapt_walks_every_pattern_adapted():
+    from gaitsim.studies.tuning import TuneSettings, _walks
+
+    walks = _walks(gaitsim.Walk().subject, TuneSettings(adapt=True, subjects=((1.6, 60.0),),
+                                                        replays=(0.9,)))
+    assert len(walks) == 3 and all(w.adapt for w in walks.values())  # own, scaled, replayed
+    assert not any(w.adapt for w in _walks(gaitsim.Walk().subject, TuneSettings()).values())

@@ -59,6 +59,8 @@ def add_parser(sub) -> None:
                         help="cost per metre of each walk's lateral drift (the trunk's lateral "
                         "distance from its pattern's path over the last stride), beyond its "
                         "share of the deviation (%(default)g: none)")
+    tuning.add_argument("--adapt", action="store_true", help="every pattern walked adapted to "
+                        "its body first, as walk --adapt does")
     tuning.add_argument("--out", default="tuned_walk.json", help="where to write the gains")
     options.refuse_empty(tuning)
     tuning.set_defaults(func=command)
@@ -81,7 +83,8 @@ def command(args) -> int:
         TuneSettings, "tune.", {"start": "--gains", "subjects": "--scaled"},
         duration=options.duration(args.duration), generations=args.generations,
         popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
-        drift_weight=args.drift_weight, push_impulse=args.push_impulse, **scaled)
+        drift_weight=args.drift_weight, push_impulse=args.push_impulse, adapt=args.adapt,
+        **scaled)
     options.workers(args.workers)
     check_file(args.out, "--out", lambda p: json_format(p, FORMAT), "tuned-gains file")
     found = tune(subject, settings, args.workers, scheduler=args.scheduler)

@@ -85,6 +85,7 @@ class TuneSettings:
     # the others
     start: tuple = ()  # (name, value) of every gain of walking.TUNABLE that the search starts
     # from (control.tuned.read_gains of an earlier tuning); (): the foot's shipped gains
+    adapt: bool = False  # every pattern adapted to its body first (walking/adaptation.py)
 
     def __post_init__(self):
         check(self, "tune.")
@@ -134,16 +135,16 @@ def _walks(subject, settings: TuneSettings) -> dict:
     """The subject's walk (key None), its scaled bodies' (key (height, mass)), its walks of
     the other patterns (key the patterns item) and the replays of the subject's pattern and
     of each other (key (None or the item, rate)); subject: as _subject takes it."""
-    subject = _subject(subject)
-    walks = {None: Walk(subject)} | {(h, m): Walk(subject, height=h, mass=m)
-                                     for h, m in settings.subjects}
+    subject, adapt = _subject(subject), settings.adapt
+    walks = {None: Walk(subject, adapt=adapt)} | {
+        (h, m): Walk(subject, height=h, mass=m, adapt=adapt) for h, m in settings.subjects}
     for item in settings.patterns:
         path, height, mass = pattern_body(item)
-        walks[item] = Walk(subject, pattern=path, height=height, mass=mass)
+        walks[item] = Walk(subject, pattern=path, height=height, mass=mass, adapt=adapt)
     for item in (None, *settings.patterns):
         walk = walks[item]
         for rate in settings.replays:
-            walks[item, rate] = Walk(walk.subject, walk.measured.replayed(rate))
+            walks[item, rate] = Walk(walk.subject, walk.measured.replayed(rate), adapt=adapt)
     return walks
 
 
