@@ -133,7 +133,7 @@ class Model:
         """
         q, qdot = x[:self.n_q], x[self.n_q:]
         b = LAYOUT.split(p)
-        target, dtarget = targets(t, b)
+        target, dtarget, feedforward = targets(t, b)
         pos, vel, jac, landmarks = self.contact_kinematics(q, qdot)
         forces = contact_forces(pos, vel, b, self.pads)
         fz_feet = foot_fz(forces)
@@ -141,7 +141,7 @@ class Model:
         offsets = target_offsets(q, target[ROOT] - q[ROOT], dtarget[ROOT] - qdot[ROOT], weights,
                                  b["stabilisers"], ca.vertcat(*[c[1] for c in centres]))
         drive = driving_torque(q[JOINTS], qdot[JOINTS], target[JOINTS] + offsets, dtarget[JOINTS],
-                               b["kappa"], b["nu"]) + feedforward(t, b)
+                               b["kappa"], b["nu"]) + feedforward
         law = supporting_wrench(q[ROOT], qdot[ROOT], target[ROOT], dtarget[ROOT], b["psi"],
                                 b["eta"], 1.0)
         support, wanted = b["support_on"] * law, b["virtual_on"] * law  # outside, by the legs
@@ -268,15 +268,13 @@ def contact_forces(pos, vel, b: dict, pads: dict[int, str]):
 
 
 def targets(t, b: dict):
-    """The pattern's targets and their rates (21 each) at time t0 + t."""
-    coefficients = ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T
-    return fourier_targets(b["t0"] + t, b["period"], coefficients)
-
-
-def feedforward(t, b: dict):
-    """The driving torques' feedforward (15) at time t0 + t (control/feedforward.py)."""
-    coefficients = ca.reshape(b["feedforward"], 2 + 2 * N_HARMONICS_MAX, N_REVOLUTES).T
-    return fourier_targets(b["t0"] + t, b["period"], coefficients)[0]
+    """The pattern's targets and their rates (21 each) and the driving torques' feedforward
+    (15, control/feedforward.py) at time t0 + t: both series of the stride on one basis, its
+    sines and cosines evaluated once."""
+    rows = ca.vertcat(ca.reshape(b["pattern"], 2 + 2 * N_HARMONICS_MAX, N_Q).T,
+                      ca.reshape(b["feedforward"], 2 + 2 * N_HARMONICS_MAX, N_REVOLUTES).T)
+    value, rate = fourier_targets(b["t0"] + t, b["period"], rows)
+    return value[:N_Q], rate[:N_Q], value[N_Q:]
 
 
 def foot_fz(forces):

@@ -91,7 +91,7 @@ def _newton_parts(model: Model, t, x, p):
     stiffness[:, ROOT] -= joints @ ca.diag(b["psi"] * b["virtual_on"])
     damping[:, ROOT] -= joints @ ca.diag(b["eta"] * b["virtual_on"])
     # The hand-over: d(virtual torques)/d(shares) d(shares)/d(foot forces) dFz/dx.
-    target, dtarget = targets(t, b)
+    target, dtarget, _ = targets(t, b)
     wanted = b["virtual_on"] * supporting_wrench(q[ROOT], qdot[ROOT], target[ROOT], dtarget[ROOT],
                                                  b["psi"], b["eta"], 1.0)
     fz, s_, lever = ca.MX.sym("fz", 2), ca.MX.sym("s"), ca.MX.sym("lever")
