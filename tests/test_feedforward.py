@@ -19,8 +19,8 @@ from gaitsim.dynamics.layout import N_HARMONICS_MAX
 from gaitsim.dynamics.parameters import pack_parameters
 from gaitsim.patterns.pattern import fourier_targets
 
-MOTION = "opensim_subject01_treadmill/subject01_walk1_ik.mot"
-PLATES = "opensim_subject01_treadmill/subject01_walk1_grf_15s.mot"
+from test_noisy_trial import MOTION, PLATES  # subject01's trial
+
 
 
 def _series(rng, n=3):

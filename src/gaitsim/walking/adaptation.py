@@ -31,8 +31,9 @@ import numpy as np
 from gaitsim.body.skeleton import index
 from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.common.errors import InputError
-from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.patterns.pattern import GaitPattern, fourier_targets
 from gaitsim.patterns.symmetry import half_stride_later, left_of, terms
+from gaitsim.walking.ground import depths_at
 
 SAGITTAL = ("hip_flexion_r", "knee_flexion_r", "ankle_dorsiflexion_r")
 CHANGED = SAGITTAL + ("lower_trunk_tz",)
@@ -161,10 +162,10 @@ def _smooth_min(z: ca.SX) -> ca.SX:
 
 
 def _basis(t: np.ndarray, period: float, n: int) -> np.ndarray:
-    """Columns 1, cos, sin of each harmonic at times t: (len(t), 1 + 2n)."""
-    w = 2 * np.pi * np.arange(1, n + 1) / period
-    t = np.atleast_1d(t)[:, None]
-    return np.hstack([np.ones_like(t), np.cos(w * t), np.sin(w * t)])
+    """The series' basis at times t without its slope column: 1, cos, sin of each harmonic,
+    (len(t), 1 + 2n)."""
+    basis = fourier_targets(np.atleast_1d(t), period, np.eye(2 + 2 * n))[0]
+    return np.delete(basis, 1, axis=1)
 
 
 def _report(before: GaitPattern, after: GaitPattern, heights: ca.Function, stance: float,
@@ -175,9 +176,9 @@ def _report(before: GaitPattern, after: GaitPattern, heights: ca.Function, stanc
     moved = _basis(t, before.period, before.harmonics) @ found.T  # (samples, changed)
     angles = np.degrees(moved[:, :len(SAGITTAL)])
 
-    def above(pattern, share, points):
-        z = np.asarray(heights(pattern.value(share * pattern.period))).ravel()[points]
-        return float(1000 * z.min())
+    def above(pattern, share, points):  # the lowest of the points [mm above the ground]
+        depths = depths_at(pattern, heights, share)
+        return -max(depths[CONTACT_POINTS[i]] for i in points)
 
     return Adaptation(
         rms_deg={name: float(np.sqrt(np.mean(angles[:, i] ** 2)))

@@ -56,7 +56,7 @@ def ground_report(pattern: GaitPattern, model: Model, heights: ca.Function,
     measured = measured_stance(pattern.provenance.get("events", {}), pattern.period)
     at_strike = at_toe_off = None
     if measured is not None:
-        at_strike, at_toe_off = (_depths_at(pattern, heights, s) for s in (0.0, measured))
+        at_strike, at_toe_off = (depths_at(pattern, heights, s) for s in (0.0, measured))
     return Ground(deepest_mm={p: float(1000 * depth[:, i].max())
                               for i, p in enumerate(CONTACT_POINTS)},
                   down_percent={p: float(100 * down[:, i].mean())
@@ -83,7 +83,7 @@ def implied_force_harmonics(pattern: GaitPattern, model: Model) -> list[float]:
     return step_amplitudes(1.0 + np.asarray(rise_along(*motion)).ravel() / GRAVITY)
 
 
-def _depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
+def depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
     """Each right-foot point's depth [mm] at ``share`` of the stride after the heel strike."""
     q = pattern.value(np.array([share * pattern.period]))
     return {p: float(-1000 * z) for p, z in
