@@ -51,19 +51,6 @@ def test_compiled_jacobian_equals_the_interpreted_one(compiled):
         assert np.max(np.abs(a - b)) <= 1e-9 * max(1.0, np.max(np.abs(b)))
 
 
-def test_newton_jacobian_inverse_mass_matrix(compiled):
-    """The Newton Jacobian multiplies by biorbd's recursive inverse mass matrix instead of
-    solving with M: it is M's inverse (1e-10) in any pose."""
-    import casadi as ca
-
-    q = ca.MX.sym("q", N_Q)
-    model = compiled.model.biorbd
-    both = ca.Function("m", [q], [model.massMatrix(q).to_mx(), model.massMatrixInverse(q).to_mx()])
-    for x in _random_states(5, seed=7):
-        mass, inverse = (np.array(m) for m in both(x[:N_Q]))
-        assert np.max(np.abs(mass @ inverse - np.eye(N_Q))) < 1e-10
-
-
 def test_newton_jacobian_has_the_stiff_part_of_the_exact_one(compiled):
     """Standing on both feet (contact, PD and support stiff), against central differences of
     f: the velocity block within 5 % and the stiffest modes of both blocks within 5 %."""

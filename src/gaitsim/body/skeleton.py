@@ -100,6 +100,20 @@ def coordinates(foot: str) -> tuple[str, ...]:
     return COORDINATES + (MTP_NAMES if foot == "toes" else ())
 
 
+def parents(n_q: int) -> tuple[int, ...]:
+    """Each coordinate's parent in the kinematic tree, by index in q (-1: the root's first):
+    the lower trunk's six form a chain, the trunk and each leg hang from its last (roll), a
+    leg's seven revolutes form a chain, and the toes foot's MTP hangs from its ankle's last.
+    Every parent comes before its child."""
+    names = coordinates_of(n_q)
+    out = list(range(-1, N_ROOT - 1)) + [N_ROOT - 1]  # the root's chain, then the trunk
+    for side in SIDES:
+        chain = [names.index(r.name) for c in leg_revolutes(side).values() for r in c]
+        out += [N_ROOT - 1] + chain[:-1]
+    out += [names.index(f"ankle_inversion_{side}") for side in SIDES][:n_q - N_Q]
+    return tuple(out)
+
+
 def coordinates_of(n_q: int) -> tuple[str, ...]:
     """The coordinates of a model with n_q of them (21: paper foot, 23: toes)."""
     names = {len(c): c for c in (coordinates("paper"), coordinates("toes"))}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from gaitsim.body.skeleton import JOINTS, N_Q, N_ROOT, ROOT
+from gaitsim.body.skeleton import JOINTS, N_Q, N_ROOT, ROOT, parents
 from gaitsim.body.subject import N_POINTS
 from gaitsim.contact import point_force
 from gaitsim.control.support import supporting_wrench
@@ -12,6 +12,7 @@ from gaitsim.control.virtual import leg_shares
 from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, patch_moment, point_law,
                                         targets, trunk_between_feet, weights_of)
 from gaitsim.dynamics.layout import LAYOUT
+from gaitsim.dynamics.tree import ltdl, solve
 
 
 def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
@@ -27,7 +28,8 @@ def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
     and of the virtual support: its gains through the legs' map from wrench to torques (the
     map held fixed), and its hand-over between the legs, which follows the feet's contact
     forces (without it Newton failed on a third of the start's steps, docs/model.md).
-    CVODES needs the Jacobian only for its Newton iterations; the error test on f sets the
+    M^-1 is applied by solving with M along the kinematic tree (tree.py), in fewer operations
+    than biorbd's M^-1 times both matrices.  CVODES needs the Jacobian only for its Newton iterations; the error test on f sets the
     accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
     stabilisers' dependence on the state, the friction's on q through the points'
     velocities) changes results only within the tolerance, and halves the compile time
@@ -37,11 +39,12 @@ def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
     t, x, p = model.symbols
     parts = ca.Function("parts", [t, x, p], _newton_parts(model, t, x, p)).expand()
     ts, xs, zs, ps, us = dae.sx_in()
-    inverse_mass, stiffness, damping = parts(ts, xs, ps)
+    mass, stiffness, damping = parts(ts, xs, ps)
     n = model.n_q
+    tree = parents(n)
     zero, one = ca.SX.zeros(n, n), ca.SX.eye(n)
     jx = ca.vertcat(ca.horzcat(zero, one),
-                    ca.horzcat(inverse_mass @ stiffness, inverse_mass @ damping))
+                    solve(ltdl(mass, tree), tree, ca.horzcat(stiffness, damping)))
     outs = [ca.SX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
     blocks, names = [], []
     for i, oname in enumerate(dae.name_out()):
@@ -54,8 +57,7 @@ def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
 
 
 def _newton_parts(model: Model, t, x, p):
-    """M^-1 (biorbd's recursive algorithm: a product is cheaper in C than a symbolic solve
-    with M), and the stiff forces' slopes with respect to q and qdot (n_q x n_q)."""
+    """M, and the stiff forces' slopes with respect to q and qdot (n_q x n_q)."""
     n = model.n_q
     q, qdot = x[:n], x[n:]
     b = LAYOUT.split(p)
@@ -100,7 +102,7 @@ def _newton_parts(model: Model, t, x, p):
     handover = ca.horzcat(maps[0] @ wanted, maps[1] @ wanted) @ by_force(fz_feet, s, b["lever"])
     stiffness[JOINTS, :] += handover @ ca.vertcat(*fz_by_q)
     damping[JOINTS, :] += handover @ ca.vertcat(*fz_by_qdot)
-    return [model.biorbd.massMatrixInverse(q).to_mx(), stiffness, damping]
+    return [model.biorbd.massMatrix(q).to_mx(), stiffness, damping]
 
 
 def _spin_slopes(model: Model, q, qdot, p, fz_feet):
