@@ -154,3 +154,46 @@ def test_the_drift_weight_adds_the_walks_lateral_drift(compiled):
     drift = tuning.lateral_drift(result, walk.pattern.period)
     assert drift > 0.0
     assert costs[100.0] - costs[0.0] == pytest.approx(100.0 * drift, rel=1e-9)
+
+
+def test_the_nominal_walk_walks_the_pattern_given(tmp_path, capsys, monkeypatch):
+    """`--pattern FILE@HEIGHTxMASS`: the nominal walk, its contact variations and the scaled
+    subjects walk that pattern (no walk is left on the default one, subject01's), the nominal
+    on that body; with --grf-weight (subject01's plates) or a body out of bounds it exits 2
+    before any search."""
+    from gaitsim.cli import main
+    from gaitsim.patterns import default_pattern
+    from gaitsim.patterns.pattern import GaitPattern
+
+    path = tmp_path / "other.json"
+    default_pattern().replayed(0.9).to_json(path)
+    slower = GaitPattern.from_json(path)
+    settings = tuning.TuneSettings(subjects=((1.95, 95.0),), replays=(1.1,),
+                                   pattern=f"{path}@1.6x55")
+    walks = tuning._walks(None, settings)
+    assert set(walks) == {None, (1.95, 95.0), (None, 1.1)}
+    assert walks[None].subject.height == 1.6 and walks[None].subject.mass == 55.0
+    assert all(w.measured.period != default_pattern().period for w in walks.values())
+    assert walks[1.95, 95.0].measured.period == slower.period
+    for argv, option in ((["--pattern", str(path), "--grf-weight", "10"], "--grf-weight"),
+                         (["--pattern", f"{path}@1.6x5000"], "mass")):
+        assert main(["tune", *argv, "--out", str(tmp_path / "t.json")]) == 2
+        assert option in capsys.readouterr().err and not (tmp_path / "t.json").exists()
+
+
+def test_a_search_can_start_at_the_centre_of_the_bounds(monkeypatch, tmp_path):
+    """`--gains centre`: every gain starts at the geometric centre of its bounds, which no
+    walk chose."""
+    from gaitsim.cli import main
+    from gaitsim.cli import tune as command
+    from gaitsim.control.tuned import centre_gains
+
+    seen = {}
+    monkeypatch.setattr(command, "tune", lambda subject, settings, *a, **k: seen.setdefault(
+        "start", dict(settings.start)) and {"gains": {}, "cost": 0.0, "status": "complete"})
+    monkeypatch.setattr(command, "write", lambda found, path: None)
+    assert main(["tune", "--gains", "centre", "--out", str(tmp_path / "t.json")]) == 0
+    assert seen["start"] == centre_gains()
+    for name, (low, high) in TUNABLE.items():
+        assert seen["start"][name] == pytest.approx(np.sqrt(low * high), rel=1e-15)
+        assert low < seen["start"][name] < high

@@ -10,6 +10,7 @@ from gaitsim.cli import options
 from gaitsim.common import interrupts
 from gaitsim.common.errors import InputError
 from gaitsim.common.outputs import check_file, json_format
+from gaitsim.control.tuned import centre_gains
 from gaitsim.patterns.pattern import REPLAY_RATES, GaitPattern
 from gaitsim.studies.robustness import RobustnessSettings
 from gaitsim.studies.tuning import (FORMAT, TUNE_PLATES_UNTIL, TuneSettings, pattern_body, tune,
@@ -37,6 +38,10 @@ def add_parser(sub) -> None:
     tuning.add_argument("--grf-weight", type=float, default=d.grf_weight,
                         help="weight of the nominal walk's GRF error against subject01's plates "
                         f"(their stances before {TUNE_PLATES_UNTIL:g} s) in the cost (0: none)")
+    tuning.add_argument("--pattern", metavar="FILE[@HEIGHTxMASS]", help="the gait pattern "
+                        "JSON (from `gaitsim fit`) of the nominal walk, its contact variations "
+                        "and the scaled subjects, on the subject's body or the one given "
+                        "(default: the shipped pattern, subject01's)")
     tuning.add_argument("--patterns", help="gait pattern JSON files (from `gaitsim fit`), "
                         "comma-separated, that each candidate also walks, on the subject's body "
                         "or, as FILE@HEIGHTxMASS, on the subject scaled to that body")
@@ -53,8 +58,9 @@ def add_parser(sub) -> None:
                         "--gains'), comma-separated, e.g. eta_z,psi_z: the search moves the "
                         "others")
     tuning.add_argument("--gains", metavar="FILE", help="a tuned-gains file of an earlier "
-                        "`gaitsim tune` to start the search from (default: the foot's shipped "
-                        "gains)")
+                        "`gaitsim tune` to start the search from, or centre: each gain at the "
+                        "geometric centre of its bounds, a start no walk chose (default: the "
+                        "foot's shipped gains)")
     tuning.add_argument("--drift-weight", type=float, default=d.drift_weight,
                         help="cost per metre of each walk's lateral drift (the trunk's lateral "
                         "distance from its pattern's path over the last stride), beyond its "
@@ -69,7 +75,8 @@ def add_parser(sub) -> None:
 def command(args) -> int:
     scaled = {} if args.scaled is None else {"subjects": scaled_bodies(args.scaled)}
     if args.patterns:
-        scaled["patterns"] = tuple(_pattern_item(p) for p in args.patterns.split(","))
+        scaled["patterns"] = tuple(_pattern_item(p, "--patterns")
+                                   for p in args.patterns.split(","))
     if args.replays:
         scaled["replays"] = tuple(_replay_rate(r) for r in args.replays.split(","))
     if args.pushes:
@@ -77,10 +84,15 @@ def command(args) -> int:
     if args.hold:
         scaled["hold"] = tuple(name.strip() for name in args.hold.split(","))
     subject = with_foot(load_subject(args.subject), args.foot)
-    if args.gains:
+    if args.pattern:
+        scaled["pattern"] = _pattern_item(args.pattern, "--pattern")
+    if args.gains == "centre":
+        scaled["start"] = tuple(centre_gains().items())
+    elif args.gains:
         scaled["start"] = tuple(options.gains(args, subject).items())
     settings = options.checked(
-        TuneSettings, "tune.", {"start": "--gains", "subjects": "--scaled"},
+        TuneSettings, "tune.", {"start": "--gains", "subjects": "--scaled",
+                                "pattern": "--pattern", "grf_weight": "--grf-weight"},
         duration=options.duration(args.duration), generations=args.generations,
         popsize=args.popsize, seed=args.seed, grf_weight=args.grf_weight,
         drift_weight=args.drift_weight, push_impulse=args.push_impulse, adapt=args.adapt,
@@ -96,13 +108,13 @@ def command(args) -> int:
     return 128 + stopped if stopped else 0
 
 
-def _pattern_item(item: str) -> str:
-    """A --patterns item, FILE or FILE@HEIGHTxMASS: the file read and the body checked once
-    here, so that a bad one exits 2 before the search starts."""
+def _pattern_item(item: str, where: str) -> str:
+    """A --pattern or --patterns item, FILE or FILE@HEIGHTxMASS: the file read and the body
+    checked once here, so that a bad one exits 2 before the search starts."""
     try:
         path, height, mass = pattern_body(item)
     except InputError as err:
-        raise InputError(err.reason, where="--patterns") from None
+        raise InputError(err.reason, where=where) from None
     GaitPattern.from_json(path)
     return path if height is None else f"{path}@{height:g}x{mass:g}"
 

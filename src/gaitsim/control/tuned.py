@@ -41,6 +41,12 @@ LEVER = {"paper": 0.0, "toes": 0.0, "heelpad": 1.0}  # SupportingWrench.lever, p
 ANKLE_DAMPING = {"paper": 30.0, "toes": 30.0, "heelpad": 120.0}  # N m s/rad, per foot model
 
 
+def centre_gains() -> dict[str, float]:
+    """Each gain of BOUNDS at the geometric centre of its bounds: a search's start that no
+    walk chose (`gaitsim tune --gains centre`)."""
+    return {name: math.sqrt(low * high) for name, (low, high) in BOUNDS.items()}
+
+
 def read_gains(path: str | Path) -> tuple[dict[str, float], str | None]:
     """A tuned-gains file of `gaitsim tune`: every gain of BOUNDS, a finite number within its
     bounds, and the foot model it was tuned for (None if the file does not say)."""

@@ -71,6 +71,9 @@ class TuneSettings:
                                 "lateral distance from its pattern's path, averaged over each "
                                 "walk's last stride (the walk's lateral drift); 0: not counted "
                                 "beyond the deviation")
+    pattern: str = ""  # the nominal walk's gait pattern JSON, "FILE" or "FILE@HEIGHTxMASS" (on
+    # that scaled body), which the contact variations and the scaled subjects walk too; "": the
+    # shipped default pattern (subject01's), so that a search can leave subject01 out
     patterns: tuple = ()  # gait pattern JSON files the subject also walks (nominal contact), so
     # that the gains are not one pattern's; "FILE@HEIGHTxMASS" walks it on that scaled body
     replays: tuple = ()  # rates (0.5-2) at which every pattern walked, the subject's own and
@@ -89,6 +92,9 @@ class TuneSettings:
 
     def __post_init__(self):
         check(self, "tune.")
+        if self.pattern and self.grf_weight > 0:
+            raise InputError("is against subject01's plates, which walk the default pattern: "
+                             "give no nominal pattern with it", where="tune.grf_weight")
         unknown = sorted(set(self.hold) - set(TUNABLE))
         if unknown or len(set(TUNABLE) - set(self.hold)) < 2:  # CMA-ES: two dimensions or more
             raise InputError(f"must name gains of {', '.join(TUNABLE)} and leave two or more "
@@ -132,12 +138,15 @@ def pattern_body(item: str) -> tuple[str, float | None, float | None]:
 
 
 def _walks(subject, settings: TuneSettings) -> dict:
-    """The subject's walk (key None), its scaled bodies' (key (height, mass)), its walks of
-    the other patterns (key the patterns item) and the replays of the subject's pattern and
-    of each other (key (None or the item, rate)); subject: as _subject takes it."""
+    """The nominal walk (key None: the subject's, of settings.pattern), its scaled bodies' (key
+    (height, mass)), its walks of the other patterns (key the patterns item) and the replays
+    of the nominal pattern and of each other (key (None or the item, rate)); subject: as
+    _subject takes it."""
     subject, adapt = _subject(subject), settings.adapt
-    walks = {None: Walk(subject, adapt=adapt)} | {
-        (h, m): Walk(subject, height=h, mass=m, adapt=adapt) for h, m in settings.subjects}
+    path, height, mass = pattern_body(settings.pattern) if settings.pattern else (None,) * 3
+    walks = {None: Walk(subject, pattern=path, height=height, mass=mass, adapt=adapt)} | {
+        (h, m): Walk(subject, pattern=path, height=h, mass=m, adapt=adapt)
+        for h, m in settings.subjects}
     for item in settings.patterns:
         path, height, mass = pattern_body(item)
         walks[item] = Walk(subject, pattern=path, height=height, mass=mass, adapt=adapt)
