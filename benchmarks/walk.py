@@ -4,9 +4,11 @@ the tolerance's convergence.
 Prints, in one process:
 - gaitsim's real-time factor with results at 1 kHz (best of --repeat, the spread of the runs
   beside it), its cost per step, and where its time goes:
-  the right-hand side, the Newton Jacobian (both timed by CasADi inside CVODES), CVODES with
-  its dense LU solves (the rest of the integrator calls), the output path (the outputs
-  function over the samples, and making the results), and Python around them;
+  the right-hand side, the Newton Jacobian (both timed inside CVODES), CVODES with its Newton
+  solves (the rest of the integrator calls), the output path (the outputs function over the
+  samples, and making the results), and Python around them; with the engine it used (CVODES
+  directly where the machine has SUNDIALS, simulate/direct.py), and the same walk through
+  CasADi's interface as the baseline, with the ratio of the two;
 - MuJoCo's real-time factor for the same body (the MJCF export with contact) and duration: its
   own integrator (1 ms, implicitfast) with PD position actuators of the same gains following
   the same gait pattern, qpos, qvel and the actuators' and constraints' forces copied every
@@ -33,8 +35,8 @@ from gaitsim.body.skeleton import COORDINATES, N_Q
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.dynamics.build import CompiledModel
 from gaitsim.export.mujoco import mjcf_text
+from gaitsim.simulate import direct
 from gaitsim.simulate import run as run_module
-from gaitsim.simulate import solver
 
 
 class Timed:
@@ -50,7 +52,7 @@ class Timed:
             start = time.perf_counter()
             out = self._integrate(compiled, x0, p, samples, dt, settings)
             self.integrator += time.perf_counter() - start
-            stats = solver._integrator(compiled, samples, dt, settings).stats()
+            stats = out[1]  # with solver.TIMES, whichever way the chunk went
             self.rhs += stats["t_wall_daeF"]
             self.jacobian += stats["t_wall_jacF"]
             return out
@@ -153,6 +155,10 @@ def main():
     walk = gaitsim.Walk(foot=args.foot)
     settings = gaitsim.IntegratorSettings()
     wall, result, parts, walls = gaitsim_walk(walk, args.duration, settings, args.repeat)
+    engine = "CVODES directly" if direct.available(walk.compiled) else "CasADi"
+    base_settings = gaitsim.IntegratorSettings(direct=False)
+    base_wall, base, base_parts, base_walls = gaitsim_walk(walk, args.duration, base_settings,
+                                                           args.repeat)
     simulated = float(result.t[-1] - result.t[0])
     stats = result.solver_stats
     mj_walls, mj_steps = mujoco_walk(walk, args.duration, args.repeat)
@@ -165,7 +171,12 @@ def main():
                     "steps": stats["nsteps"], "rhs_evaluations": stats["nfevals"],
                     "jacobians": stats["n_call_jacF"], "error_test_failures": stats["netfails"],
                     "us_per_step": 1e6 * wall / stats["nsteps"],
-                    "breakdown_s": parts, "spread": spread(walls)},
+                    "breakdown_s": parts, "spread": spread(walls), "engine": engine},
+        "gaitsim_through_casadi": {"wall_s": base_wall, "steps": base.solver_stats["nsteps"],
+                                   "us_per_step": 1e6 * base_wall / base.solver_stats["nsteps"],
+                                   "spread": spread(base_walls), "breakdown_s": base_parts,
+                                   "jacobians": base.solver_stats["n_call_jacF"]},
+        "ratio_gaitsim_over_casadi_path": base_wall / wall,
         "mujoco": {"wall_s": mj_wall, "real_time_factor": args.duration / mj_wall,
                    "steps": mj_steps, "timestep_s": 1e-3, "integrator": "implicitfast",
                    "us_per_step": 1e6 * mj_wall / mj_steps, "spread": spread(mj_walls),
@@ -182,7 +193,12 @@ def main():
           f"{g['error_test_failures']} error-test failures, {g['us_per_step']:.1f} us a step")
     for name, seconds in parts.items():
         print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
-    print(f"  {_spread(g['spread'])}")
+    print(f"  {_spread(g['spread'])}; engine: {engine}")
+    c = figures["gaitsim_through_casadi"]
+    print(f"baseline, through CasADi's CVODES interface: {base_wall:.3f} s, {c['steps']} steps, "
+          f"{c['us_per_step']:.1f} us a step, {c['jacobians']} Jacobians of "
+          f"{1e6 * base_parts['jacobian'] / c['jacobians']:.1f} us; {_spread(c['spread'])}; "
+          f"speed-up {figures['ratio_gaitsim_over_casadi_path']:.2f}")
     print(f"MuJoCo {m['version']} (1 ms, implicitfast): {args.duration:g} s in {mj_wall:.3f} s = "
           f"{m['real_time_factor']:.1f}x real time, {m['us_per_step']:.1f} us a step")
     print(f"  {_spread(m['spread'])}")

@@ -18,6 +18,7 @@ import pytest
 from gaitsim.body.subject import load_subject
 from gaitsim.common.errors import InputError
 from gaitsim.dynamics import Model, build, pack_parameters
+from gaitsim.dynamics import cache as cache_module
 from gaitsim.walking.scenarios import stand
 
 GAITSIM = Path(sys.executable).with_name("gaitsim")
@@ -33,8 +34,8 @@ def model():
 def shared_cache(model, tmp_path_factory):
     """This module's cache folder, seeded from the user's cache when it has the library."""
     folder = tmp_path_factory.mktemp("cache")
-    user = build.cache_dir() / f"gaitsim_{build.cache_key(model)}.so"
-    if build._intact(user):
+    user = cache_module.cache_dir() / f"gaitsim_{build.cache_key(model)}.so"
+    if cache_module.intact(user):
         for suffix in (".so", ".sha256"):
             shutil.copy(user.with_suffix(suffix), folder)
     return folder
@@ -169,7 +170,7 @@ def test_a_library_damaged_before_the_start_is_rebuilt_and_the_copy_loaded_is_re
     def fake_build(model, cc, target):  # the real build takes 15 s: install a good copy
         builds.append(target)
         (own_cache / "built.so").write_bytes(good)
-        build.install(own_cache / "built.so", target)
+        cache_module.install(own_cache / "built.so", target)
 
     monkeypatch.setattr(build, "_build", fake_build)
     lib.write_bytes(good[: len(good) // 2])
@@ -216,4 +217,4 @@ def test_an_empty_gaitsim_cache_means_the_default_folder(tmp_path, monkeypatch):
     """GAITSIM_CACHE= (empty) is unset, as for most variables: not the current folder."""
     monkeypatch.setenv("HOME", str(tmp_path))
     monkeypatch.setenv("GAITSIM_CACHE", "")
-    assert build.cache_dir() == tmp_path / ".cache" / "gaitsim"
+    assert cache_module.cache_dir() == tmp_path / ".cache" / "gaitsim"

@@ -10,6 +10,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_dense.h>
 
 typedef long long int cint;
 typedef int (*cfun)(const double **arg, double **res, cint *iw, double *w, int mem);
@@ -56,6 +57,59 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
   return 0;
 }
 
+/* The Newton system by its Schur complement (GS_SCHUR=1): CVODES's matrix is
+   A = I - gamma J with J = [[0, I], [Jq, Jv]] (newton.py), so A = [[I, -g I], [A21, A22]];
+   eliminating the first block row leaves S x2 = b2 - A21 b1 with S = A22 + g A21 (n/2 square)
+   and x1 = b1 + g x2: one LU of half the size instead of the whole. */
+typedef struct { sunindextype h; double **s; sunindextype *piv; double *a21b1; } Schur;
+
+static SUNLinearSolver_Type schur_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
+static SUNLinearSolver_ID schur_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
+
+static int schur_setup(SUNLinearSolver LS, SUNMatrix A) {
+  Schur *c = (Schur *)LS->content;
+  sunindextype h = c->h, i, j;
+  double g = -SM_ELEMENT_D(A, 0, h);
+  for (j = 0; j < h; j++)
+    for (i = 0; i < h; i++)
+      c->s[j][i] = SM_ELEMENT_D(A, h + i, h + j) + g * SM_ELEMENT_D(A, h + i, j);
+  return SUNDlsMat_denseGETRF(c->s, h, h, c->piv) ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol) {
+  Schur *c = (Schur *)LS->content;
+  sunindextype h = c->h, i, j;
+  double g = -SM_ELEMENT_D(A, 0, h), *xb = N_VGetArrayPointer(x), *bb = N_VGetArrayPointer(b);
+  (void)tol;
+  for (i = 0; i < h; i++) {
+    double r = bb[h + i];
+    for (j = 0; j < h; j++) r -= SM_ELEMENT_D(A, h + i, j) * bb[j];
+    c->a21b1[i] = r;
+  }
+  SUNDlsMat_denseGETRS(c->s, h, c->piv, c->a21b1);
+  for (i = 0; i < h; i++) { xb[h + i] = c->a21b1[i]; xb[i] = bb[i] + g * c->a21b1[i]; }
+  return SUNLS_SUCCESS;
+}
+
+static int schur_free(SUNLinearSolver LS) {
+  Schur *c = (Schur *)LS->content;
+  SUNDlsMat_destroyMat(c->s); free(c->piv); free(c->a21b1); free(c);
+  LS->content = NULL; SUNLinSolFreeEmpty(LS);
+  return 0;
+}
+
+static SUNLinearSolver schur_solver(sunindextype n, SUNContext ctx) {
+  SUNLinearSolver LS = SUNLinSolNewEmpty(ctx);
+  Schur *c = (Schur *)malloc(sizeof *c);
+  c->h = n / 2; c->s = SUNDlsMat_newDenseMat(c->h, c->h);
+  c->piv = (sunindextype *)malloc(c->h * sizeof(sunindextype));
+  c->a21b1 = (double *)malloc(c->h * sizeof(double));
+  LS->content = c;
+  LS->ops->gettype = schur_type; LS->ops->getid = schur_id; LS->ops->setup = schur_setup;
+  LS->ops->solve = schur_solve; LS->ops->free = schur_free;
+  return LS;
+}
+
 /* Integrate n_out samples of dt from x0 (t = 0, the chunk's start in p); out: n_out x n.
    Returns the number of samples reached; *flag the last CVode flag; stats[7]. */
 int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
@@ -79,7 +133,8 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetMaxStep(mem, max_step);
   CVodeSetMaxNumSteps(mem, max_steps);
   SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+  char *schur = getenv("GS_SCHUR");
+  SUNLinearSolver LS = schur && *schur == '1' ? schur_solver(n, ctx) : SUNLinSol_Dense(y, A, ctx);
   CVodeSetLinearSolver(mem, LS, A);
   CVodeSetJacFn(mem, jac);
   { char *e = getenv("GS_MSBJ"); if (e) CVodeSetJacEvalFrequency(mem, strtol(e, 0, 10)); }

@@ -90,10 +90,12 @@ def main():
         runs = [("CasADi (lapacklu, J at every setup)", wall, reference)]
         try:
             run_module.integrate_chunk = direct_chunk(driver)
-            for msbj in ("1", "3", "10", "51"):
-                os.environ["GS_MSBJ"] = msbj
-                runs.append((f"direct (dense LU, J every <= {msbj} steps)",
-                             *timed(walk, args.duration, args.repeat)))
+            for schur, solver_name in (("0", "dense LU"), ("1", "Schur complement")):
+                os.environ["GS_SCHUR"] = schur
+                for msbj in ("1", "3", "51"):
+                    os.environ["GS_MSBJ"] = msbj
+                    runs.append((f"direct ({solver_name}, J every <= {msbj} steps)",
+                                 *timed(walk, args.duration, args.repeat)))
         finally:
             run_module.integrate_chunk = solver.integrate_chunk
     peak = np.max(np.abs(reference.grf[:, :, 2]))

@@ -1,5 +1,5 @@
 """Generated C for the right-hand side, its Newton Jacobian and the outputs, compiled with the
-system's C compiler and cached on disk, checked by a digest before every load.
+system's C compiler and cached on disk (cache.py), checked by a digest before every load.
 
 A process loads a private copy of the cached library (removed once loaded), so that
 the cache's file may be replaced, removed or truncated while a walk runs.  A compile that an
@@ -8,12 +8,12 @@ before the exception goes on."""
 
 from __future__ import annotations
 
+import ctypes
 import fcntl
 import hashlib
 import os
 import shutil
 import signal
-import stat
 import subprocess
 import sys
 import tempfile
@@ -25,9 +25,9 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from gaitsim.common.errors import InputError
 from gaitsim.common.version import VERSION
 from gaitsim.dynamics.equations import Model
+from gaitsim.dynamics.cache import cache_folder, check_entry, install
 from gaitsim.dynamics.layout import LAYOUT
 from gaitsim.dynamics.newton import dae_jacobian
 
@@ -55,11 +55,6 @@ def cache_key(model: Model) -> str:
     return h.hexdigest()[:20]
 
 
-def cache_dir() -> Path:
-    """Where compiled libraries live: $GAITSIM_CACHE or, unset or empty, ~/.cache/gaitsim."""
-    return Path(os.environ.get("GAITSIM_CACHE") or Path.home() / ".cache" / "gaitsim")
-
-
 def find_compiler() -> str | None:
     """The C compiler to use: $CC, gcc or cc, whichever exists first."""
     for name in (os.environ.get("CC"), "gcc", "cc"):
@@ -79,6 +74,7 @@ class CompiledModel:
     build_seconds: float  # 0 when loaded from the cache
     library: Path | None = None  # the cached shared library, when compiled
     jac_dae: ca.Function | None = None  # the Newton Jacobian, loaded with dae when compiled
+    native: ctypes.CDLL | None = None  # the same loaded library, for C callers (simulate/direct)
     integrators: dict = field(default_factory=dict, repr=False)  # built once per grid/settings
 
     @cached_property
@@ -139,10 +135,9 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
         print("gaitsim: no C compiler found ($CC, gcc, cc); using CasADi's interpreter, "
               "about 15x slower", file=log)
         return CompiledModel(model, model.dae_function(), model.output_function(), False, 0.0)
-    folder = _cache_folder()
-    lib = folder / f"gaitsim_{cache_key(model)}.so"
+    lib = cache_folder() / f"gaitsim_{cache_key(model)}.so"
     for entry in (lib, lib.with_suffix(".sha256"), lib.with_suffix(".lock")):
-        _check_entry(entry)
+        check_entry(entry)
     start = time.perf_counter()
     built = 0.0
     with open(lib.with_suffix(".lock"), "w") as lock:
@@ -155,26 +150,14 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
             functions = _load(lib)
         if functions is None:
             raise RuntimeError(f"the library just built does not match its digest: {lib}")
-    dae, outputs, jac = functions
-    return CompiledModel(model, dae, outputs, True, built, lib, jac)
+    dae, outputs, jac, native = functions
+    return CompiledModel(model, dae, outputs, True, built, lib, jac, native)
 
 
-def _check_entry(entry: Path) -> None:
-    """A cache entry is a regular file or absent: anything else there (a folder, a device) is
-    not gaitsim's to replace, and is refused before any compile."""
-    try:
-        mode = os.lstat(entry).st_mode
-    except FileNotFoundError:
-        return
-    if not stat.S_ISREG(mode):
-        raise InputError("is in the place of a compiled model's cache file and is not a "
-                         "regular file; move it away", file=entry, where="cache folder")
-
-
-def _load(lib: Path) -> tuple[ca.Function, ca.Function, ca.Function] | None:
-    """dae, outputs and jac_dae from a private copy of lib, or None when lib is missing or its
-    copy does not match the recorded digest.  The copy is removed once the functions are
-    loaded: its mapping stays, with no file left."""
+def _load(lib: Path) -> tuple | None:
+    """dae, outputs and jac_dae from a private copy of lib, and the copy loaded for ctypes (the
+    same mapping), or None when lib is missing or its copy does not match the recorded
+    digest.  The copy is removed once loaded: its mapping stays, with no file left."""
     try:
         record = lib.with_suffix(".sha256").read_text().strip()
         data = lib.read_bytes()
@@ -185,38 +168,14 @@ def _load(lib: Path) -> tuple[ca.Function, ca.Function, ca.Function] | None:
     with tempfile.TemporaryDirectory(prefix="gaitsim-load-") as tmp:
         copy = Path(tmp) / lib.name
         copy.write_bytes(data)
-        return tuple(ca.external(name, str(copy)) for name in ("dae", "outputs", "jac_dae"))
+        functions = tuple(ca.external(name, str(copy)) for name in ("dae", "outputs", "jac_dae"))
+        return (*functions, ctypes.CDLL(str(copy)))
 
 
-def _cache_folder() -> Path:
-    """The cache folder, made if needed; a path that cannot be one is bad input."""
-    folder = cache_dir()
-    where = "$GAITSIM_CACHE" if "GAITSIM_CACHE" in os.environ else "cache folder"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError(f"cannot be made a folder for compiled models ({err.strerror})",
-                         file=folder, where=where) from None
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise InputError("cannot be written", file=folder, where=where)
-    return folder
-
-
-def _digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def _intact(lib: Path) -> bool:
-    """Whether lib exists and matches the digest recorded when it was built."""
-    record = lib.with_suffix(".sha256")
-    try:
-        return lib.is_file() and record.read_text().strip() == _digest(lib)
-    except (OSError, UnicodeDecodeError):
-        return False
+def run_compiler(commands: list[list[str]]) -> None:
+    """Run compiler commands in parallel (as the model's build does); RuntimeError on a
+    failure."""
+    _compile(commands)
 
 
 def _build(model: Model, cc: str, lib: Path) -> None:
@@ -266,16 +225,6 @@ def _kill(job: subprocess.Popen) -> None:
             pass  # the group has ended
     job.stderr.close()
     job.wait()
-
-
-def install(built: Path, lib: Path) -> None:
-    """Move a built library into the cache, its digest beside it (written last: a library
-    without a matching digest is never loaded)."""
-    record = built.with_suffix(".sha256")
-    record.write_text(_digest(built) + "\n")
-    lib.unlink(missing_ok=True)  # a process that still maps the old file keeps its copy
-    os.replace(built, lib)
-    os.replace(record, lib.with_suffix(".sha256"))
 
 
 def _check_compiler(cmd: list[str], status: int, stderr: str) -> None:

@@ -22,6 +22,10 @@ class IntegratorSettings:
                            "default walk needs fewer than 100; a chattering or falling model fails "
                            "in seconds instead of grinding on)")
 
+    direct: bool = True  # CVODES called directly where the machine has SUNDIALS (direct.py:
+    # Jacobian reuse and a Schur-complement Newton solve, half the time), else through CasADi;
+    # False: always through CasADi
+
     def __post_init__(self):
         check(self, "integrator.")
 

@@ -1,7 +1,9 @@
 """One chunk integrated by SUNDIALS CVODES (variable-order BDF), and its failures in words.
 
-Newton systems are solved by LAPACK's dense LU: the 42 x 42 matrix is half dense (the
-Jacobian's lower blocks are full); on the default walk it is 1.3-1.5x faster than CSparse.
+Chunks go to CVODES directly (direct.py) where the machine has SUNDIALS and the settings ask
+for it (IntegratorSettings.direct), through CasADi's interface otherwise.  There Newton systems
+are solved by LAPACK's dense LU: the 42 x 42 matrix is half dense (the Jacobian's lower blocks
+are full); on the default walk it is 1.3-1.5x faster than CSparse.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from gaitsim.dynamics import LAYOUT, CompiledModel
+from gaitsim.simulate import direct
 from gaitsim.simulate.settings import IntegratorSettings
 
 LINEAR_SOLVER = "lapacklu"
@@ -88,7 +91,11 @@ FLAGS = {
     "CV_LSETUP_FAIL": "the linear solver setup failed",
     "CV_LSOLVE_FAIL": "the linear solver failed",
     "CV_RHSFUNC_FAIL": "the right-hand side failed (NaN or infinity)",
+    "CV_REPTD_RHSFUNC_ERR": "the right-hand side failed repeatedly (NaN or infinity)",
+    "CV_UNREC_RHSFUNC_ERR": "the right-hand side failed (NaN or infinity) and could not "
+                            "recover",
 }
+TIMES = ("t_wall_daeF", "t_wall_jacF")  # seconds in the RHS and the Jacobian, per chunk
 
 
 @contextmanager
@@ -114,19 +121,39 @@ def _solver_messages():
 
 
 def _failure(err: Exception, solver_text: str, t0: float, kept: float) -> str:
-    """Where and why CVODES stopped, in its own flag names and in words."""
+    """Where and why CVODES stopped (CasADi's error and CVODES's text), in its own flag names
+    and in words."""
     flags = list(dict.fromkeys(re.findall(r"CV_[A-Z_]+", str(err))))
-    why = "; ".join(f"{f}: {FLAGS.get(f, 'see the SUNDIALS CVODES documentation')}"
-                    for f in flags) or str(err).strip().splitlines()[-1]
     at = re.findall(r"t = ([-+0-9.eE]+)", solver_text)
     where = f"t = {t0 + float(at[-1]):.6f} s" if at else f"some t after {t0:.6f} s"
+    return _message(flags, where, kept) if flags else (
+        f"solver failed at {where} ({str(err).strip().splitlines()[-1]}); results kept up to "
+        f"t = {kept:.6f} s")
+
+
+def _message(flags: list[str], where: str, kept: float) -> str:
+    why = "; ".join(f"{f}: {FLAGS.get(f, 'see the SUNDIALS CVODES documentation')}"
+                    for f in flags)
     return f"solver failed at {where} ({why}); results kept up to t = {kept:.6f} s"
 
 
 def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
                     dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
-    """States at a chunk's samples (samples x n), the solver's counters, and "" or, when
-    CVODES fails, why: then the samples before the failure are integrated again and kept."""
+    """States at a chunk's samples (samples x n), the solver's counters (and TIMES), and "" or,
+    when CVODES fails, why: then the samples before the failure are kept."""
+    if settings.direct and direct.available(compiled):
+        x, stats, failure = direct.integrate_chunk(compiled, x0, p, samples, dt, settings)
+        if failure:
+            flag, at, kept = failure
+            return x, stats, _message([flag], f"t = {at:.6f} s", kept)
+        return x, stats, ""
+    return _through_casadi(compiled, x0, p, samples, dt, settings)
+
+
+def _through_casadi(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
+                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
+    """integrate_chunk through CasADi's interface: after a failure the samples before it are
+    integrated again."""
     integrator = _integrator(compiled, samples, dt, settings)
     error = None
     with _solver_messages() as said:
@@ -134,7 +161,9 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
             x = integrator(x0, p)
         except RuntimeError as err:
             error = err
-    stats = {key: int(integrator.stats().get(key, 0)) for key in STAT_KEYS}
+    counted = integrator.stats()
+    stats = {key: int(counted.get(key, 0)) for key in STAT_KEYS}
+    stats |= {key: float(counted.get(key, 0.0)) for key in TIMES}
     if error is None:
         if said[0].strip():
             print(said[0].strip(), file=sys.stderr)
@@ -143,8 +172,8 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
     done = min(samples - 1, int(float(reached[-1]) / dt)) if reached else 0
     x = np.empty((0, len(x0)))
     if done > 0:  # integrated again on a shorter grid, which may fail earlier still
-        x, again, earlier = integrate_chunk(compiled, x0, p, done, dt, settings)
-        stats = {key: stats[key] + again[key] for key in STAT_KEYS}
+        x, again, earlier = _through_casadi(compiled, x0, p, done, dt, settings)
+        stats = {key: stats[key] + again[key] for key in (*STAT_KEYS, *TIMES)}
         if earlier:
             return x, stats, earlier
     t0 = float(p[LAYOUT.slices()["t0"]][0])

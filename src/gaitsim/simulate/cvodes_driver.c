@@ -1,0 +1,214 @@
+/* SUNDIALS CVODES driven directly on the compiled model's dae and jac_dae (simulate/direct.py).
+
+   The same BDF method, tolerances, step bound and output times as CasADi's CVODES interface;
+   two things differ, both in the Newton iteration only (the error test keeps the accuracy):
+   - the Newton system is solved by its Schur complement.  CVODES's matrix is A = I - g J with
+     J = [[0, I], [Jq, Jv]] (dynamics/newton.py), so A = [[I, -g I], [A21, A22]]; eliminating
+     the first block row leaves S x2 = b2 - A21 b1, S = A22 + g A21 (n/2 square), and
+     x1 = b1 + g x2: one LU of half the size, an eighth of the work;
+   - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
+     steps, where CasADi evaluates it at every linear-solver setup.
+   Written for SUNDIALS 6 and 7. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+typedef long long int cint; /* casadi_int */
+typedef int (*cfun)(const double **arg, double **res, cint *iw, double *w, int mem);
+typedef int (*cwork)(cint *sz_arg, cint *sz_res, cint *sz_iw, cint *sz_w);
+typedef const cint *(*csparsity)(cint i);
+
+typedef struct {
+  cfun dae, jac;
+  int jac_out;            /* jac_ode_x's index among jac_dae's outputs */
+  const double *p;
+  const double **arg;     /* work arrays sized by the functions' own work queries */
+  double **res;
+  cint *iw;
+  double *w;
+  int n_arg, n_res;
+  double *jx;             /* jac_ode_x's nonzeros */
+  const cint *jsp;        /* its sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
+  double t_rhs, t_jac;    /* seconds spent in each */
+  long n_rhs, n_jac;
+} Model;
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void clear(Model *m) {
+  int i;
+  for (i = 0; i < m->n_arg; i++) m->arg[i] = 0;
+  for (i = 0; i < m->n_res; i++) m->res[i] = 0;
+}
+
+static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
+  Model *m = (Model *)user;
+  double tt = t, start = now(), *f = N_VGetArrayPointer(ydot);
+  sunindextype i, n = N_VGetLength(ydot);
+  int flag;
+  clear(m);
+  m->arg[0] = &tt; m->arg[1] = N_VGetArrayPointer(y); m->arg[3] = m->p;
+  m->res[0] = f;
+  flag = m->dae(m->arg, m->res, m->iw, m->w, 0);
+  m->t_rhs += now() - start; m->n_rhs++;
+  if (flag) return -1;
+  for (i = 0; i < n; i++)
+    if (!isfinite(f[i])) return 1; /* recoverable: CVODES retries with a smaller step */
+  return 0;
+}
+
+static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
+               N_Vector t1, N_Vector t2, N_Vector t3) {
+  Model *m = (Model *)user;
+  double tt = t, start = now();
+  cint c, k, ncol = m->jsp[1];
+  const cint *colind = m->jsp + 2, *row = m->jsp + 2 + ncol + 1;
+  (void)t1; (void)t2; (void)t3;
+  clear(m);
+  m->arg[0] = &tt; m->arg[1] = N_VGetArrayPointer(y); m->arg[3] = m->p;
+  m->arg[5] = N_VGetArrayPointer(fy);
+  m->res[m->jac_out] = m->jx;
+  if (m->jac(m->arg, m->res, m->iw, m->w, 0)) return -1;
+  SUNMatZero(J);
+  for (c = 0; c < ncol; c++)
+    for (k = colind[c]; k < colind[c + 1]; k++) SM_ELEMENT_D(J, row[k], c) = m->jx[k];
+  m->t_jac += now() - start; m->n_jac++;
+  return 0;
+}
+
+/* The Schur-complement linear solver (above). */
+typedef struct { sunindextype h; sunrealtype **s; sunindextype *piv; sunrealtype *r; } Schur;
+
+static SUNLinearSolver_Type schur_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
+static SUNLinearSolver_ID schur_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
+
+static int schur_setup(SUNLinearSolver LS, SUNMatrix A) {
+  Schur *c = (Schur *)LS->content;
+  sunindextype h = c->h, i, j;
+  sunrealtype g = -SM_ELEMENT_D(A, 0, h);
+  for (j = 0; j < h; j++)
+    for (i = 0; i < h; i++)
+      c->s[j][i] = SM_ELEMENT_D(A, h + i, h + j) + g * SM_ELEMENT_D(A, h + i, j);
+  return SUNDlsMat_denseGETRF(c->s, h, h, c->piv) ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b,
+                       sunrealtype tol) {
+  Schur *c = (Schur *)LS->content;
+  sunindextype h = c->h, i, j;
+  sunrealtype g = -SM_ELEMENT_D(A, 0, h), *xs = N_VGetArrayPointer(x), *bs = N_VGetArrayPointer(b);
+  (void)tol;
+  for (i = 0; i < h; i++) {
+    sunrealtype r = bs[h + i];
+    for (j = 0; j < h; j++) r -= SM_ELEMENT_D(A, h + i, j) * bs[j];
+    c->r[i] = r;
+  }
+  SUNDlsMat_denseGETRS(c->s, h, c->piv, c->r);
+  for (i = 0; i < h; i++) { xs[i] = bs[i] + g * c->r[i]; xs[h + i] = c->r[i]; }
+  return SUNLS_SUCCESS;
+}
+
+static int schur_free(SUNLinearSolver LS) {
+  Schur *c = (Schur *)LS->content;
+  if (c) { SUNDlsMat_destroyMat(c->s); free(c->piv); free(c->r); free(c); }
+  LS->content = NULL;
+  SUNLinSolFreeEmpty(LS);
+  return 0;
+}
+
+static SUNLinearSolver schur_solver(sunindextype n, SUNContext ctx) {
+  SUNLinearSolver LS = SUNLinSolNewEmpty(ctx);
+  Schur *c = (Schur *)malloc(sizeof *c);
+  c->h = n / 2;
+  c->s = SUNDlsMat_newDenseMat(c->h, c->h);
+  c->piv = (sunindextype *)malloc(c->h * sizeof(sunindextype));
+  c->r = (sunrealtype *)malloc(c->h * sizeof(sunrealtype));
+  LS->content = c;
+  LS->ops->gettype = schur_type; LS->ops->getid = schur_id;
+  LS->ops->setup = schur_setup; LS->ops->solve = schur_solve; LS->ops->free = schur_free;
+  return LS;
+}
+
+#if SUNDIALS_VERSION_MAJOR < 7
+static void silent(int code, const char *module, const char *function, char *msg, void *data) {
+  (void)code; (void)module; (void)function; (void)msg; (void)data; /* the flag says it */
+}
+#endif
+
+static cint largest(cint a, cint b) { return a > b ? a : b; }
+
+/* Integrate n_out samples dt apart from x0 at t = 0 (the chunk's start is in p).  out: n_out x
+   n states; stats: steps, RHS evaluations, linear-solver setups, error-test failures, Newton
+   iterations, Newton failures, Jacobians; seconds: in the RHS, in the Jacobian.  Returns the
+   samples reached; *flag is the last CVode flag (0: all reached), *t_fail where it failed. */
+int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
+                 int jac_out, int n, const double *x0, const double *p, int n_out, double dt,
+                 double rtol, double atol, double max_step, long max_steps, long jac_every,
+                 double *out, long *stats, double *seconds, int *flag, double *t_fail) {
+  Model m;
+  cint a1, r1, i1, w1, a2, r2, i2, w2;
+  long v;
+  int k, reached = 0;
+  sunrealtype t = 0.0;
+  SUNContext ctx;
+  memset(&m, 0, sizeof m);
+  dae_work(&a1, &r1, &i1, &w1);
+  jac_work(&a2, &r2, &i2, &w2);
+  m.dae = dae; m.jac = jacf; m.jac_out = jac_out; m.p = p;
+  m.n_arg = (int)largest(a1, a2); m.n_res = (int)largest(r1, r2);
+  m.arg = (const double **)calloc(m.n_arg, sizeof(double *));
+  m.res = (double **)calloc(m.n_res, sizeof(double *));
+  m.iw = (cint *)calloc(largest(largest(i1, i2), 1), sizeof(cint));
+  m.w = (double *)calloc(largest(largest(w1, w2), 1), sizeof(double));
+  m.jsp = jac_sp(jac_out);
+  m.jx = (double *)calloc(largest(m.jsp[2 + m.jsp[1]], 1), sizeof(double));
+#if SUNDIALS_VERSION_MAJOR >= 7
+  SUNContext_Create(SUN_COMM_NULL, &ctx);
+  SUNContext_ClearErrHandlers(ctx); /* the flag says it */
+#else
+  SUNContext_Create(NULL, &ctx);
+#endif
+  N_Vector y = N_VNew_Serial(n, ctx);
+  memcpy(N_VGetArrayPointer(y), x0, n * sizeof(double));
+  void *mem = CVodeCreate(CV_BDF, ctx);
+  CVodeInit(mem, rhs, 0.0, y);
+#if SUNDIALS_VERSION_MAJOR < 7
+  CVodeSetErrHandlerFn(mem, silent, NULL);
+#endif
+  CVodeSStolerances(mem, rtol, atol);
+  CVodeSetUserData(mem, &m);
+  CVodeSetMaxStep(mem, max_step);
+  CVodeSetMaxNumSteps(mem, max_steps);
+  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
+  SUNLinearSolver LS = schur_solver(n, ctx);
+  CVodeSetLinearSolver(mem, LS, A);
+  CVodeSetJacFn(mem, jac);
+  CVodeSetJacEvalFrequency(mem, jac_every);
+  *flag = 0;
+  for (k = 0; k < n_out; k++) {
+    int f = CVode(mem, dt * (k + 1), y, &t, CV_NORMAL);
+    if (f < 0) { *flag = f; *t_fail = t; break; }
+    memcpy(out + (size_t)k * n, N_VGetArrayPointer(y), n * sizeof(double));
+    reached++;
+  }
+  CVodeGetNumSteps(mem, &v); stats[0] = v;
+  stats[1] = m.n_rhs;
+  CVodeGetNumLinSolvSetups(mem, &v); stats[2] = v;
+  CVodeGetNumErrTestFails(mem, &v); stats[3] = v;
+  CVodeGetNumNonlinSolvIters(mem, &v); stats[4] = v;
+  CVodeGetNumNonlinSolvConvFails(mem, &v); stats[5] = v;
+  stats[6] = m.n_jac;
+  seconds[0] = m.t_rhs; seconds[1] = m.t_jac;
+  CVodeFree(&mem); SUNLinSolFree(LS); SUNMatDestroy(A); N_VDestroy(y); SUNContext_Free(&ctx);
+  free(m.arg); free(m.res); free(m.iw); free(m.w); free(m.jx);
+  return reached;
+}

@@ -1,0 +1,122 @@
+"""SUNDIALS CVODES called directly on the compiled model (cvodes_driver.c), where the machine
+has SUNDIALS's headers and libraries (Debian: apt-get install libsundials-dev).
+
+CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
+factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
+most JACOBIAN_EVERY steps) and solves the Newton system by its n_q square Schur complement.
+The BDF method, tolerances, step bound and output times are CasADi's, and so is the accuracy,
+which the error test keeps; the walk takes half the time (docs/model.md).  The driver is
+compiled once per machine into the compiled models' cache; without SUNDIALS, or where it does
+not build, chunks go through CasADi (solver.py) as before.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import sys
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from gaitsim.dynamics import LAYOUT, CompiledModel
+from gaitsim.dynamics.build import OPT_LEVEL, find_compiler, run_compiler
+from gaitsim.dynamics.cache import cached_build, load_private
+from gaitsim.simulate.settings import IntegratorSettings
+
+SOURCE = Path(__file__).with_name("cvodes_driver.c")
+LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_sunmatrixdense"),
+             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_sunmatrixdense",
+              "-lsundials_core"))  # SUNDIALS 6, then 7 (its core library apart)
+JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
+# fails Newton more often than it saves: docs/model.md)
+COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails", "n_call_jacF")
+FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
+         -4: "CV_CONV_FAILURE", -5: "CV_LINIT_FAIL", -6: "CV_LSETUP_FAIL", -7: "CV_LSOLVE_FAIL",
+         -8: "CV_RHSFUNC_FAIL", -9: "CV_FIRST_RHSFUNC_ERR", -10: "CV_REPTD_RHSFUNC_ERR",
+         -11: "CV_UNREC_RHSFUNC_ERR"}  # cvodes.h
+DOUBLES = ctypes.POINTER(ctypes.c_double)
+
+
+def sundials_include() -> Path | None:
+    """The folder holding cvodes/cvodes.h: under $SUNDIALS_DIR, on $CPATH or the system's."""
+    home = os.environ.get("SUNDIALS_DIR")
+    folders = [Path(home) / "include"] if home else []
+    folders += [Path(f) for f in os.environ.get("CPATH", "").split(os.pathsep) if f]
+    folders += [Path("/usr/include"), Path("/usr/local/include")]
+    return next((f for f in folders if (f / "cvodes" / "cvodes.h").is_file()), None)
+
+
+def _key(cc: str, include: Path) -> str:
+    """Changes with the driver's source, the compiler and SUNDIALS's version."""
+    h = hashlib.sha256(SOURCE.read_bytes() + cc.encode() + OPT_LEVEL.encode())
+    config = include / "sundials" / "sundials_config.h"
+    h.update(config.read_bytes() if config.is_file() else b"")
+    return h.hexdigest()[:20]
+
+
+def _build(cc: str, include: Path, out: Path) -> None:
+    """Compile and link the driver into out, with SUNDIALS 6's libraries or else 7's."""
+    failures = []
+    for libraries in LIBRARIES:
+        try:
+            run_compiler([[cc, "-shared", "-fPIC", OPT_LEVEL, f"-I{include}", "-o", str(out),
+                           str(SOURCE), *libraries, "-lm"]])
+            return
+        except RuntimeError as err:
+            failures.append(str(err))
+    raise RuntimeError(failures[-1])
+
+
+@cache
+def driver() -> ctypes.CDLL | None:
+    """The driver loaded, or None (noted once) where SUNDIALS or a C compiler is missing or the
+    driver does not build."""
+    cc, include = find_compiler(), sundials_include()
+    if cc is None or include is None:
+        return None
+    try:
+        lib = cached_build(f"gaitsim_cvodes_{_key(cc, include)}.so",
+                           lambda out: _build(cc, include, out))
+        native = load_private(lib)
+    except (RuntimeError, OSError) as err:
+        print(f"gaitsim: SUNDIALS found in {include} but its direct driver did not build; "
+              f"integrating through CasADi ({str(err).splitlines()[0]})", file=sys.stderr)
+        return None
+    native.gs_integrate.restype = ctypes.c_int
+    return native
+
+
+def available(compiled: CompiledModel) -> bool:
+    """Whether chunks of this model can go through the driver: compiled, and a driver."""
+    return compiled.native is not None and driver() is not None
+
+
+def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
+                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
+    """As solver.integrate_chunk: the states at the chunk's samples, the solver's counters
+    (with the seconds spent in the RHS and the Jacobian, t_wall_daeF and t_wall_jacF), and ""
+    or, when CVODES fails, why (the samples before the failure kept)."""
+    model, native = compiled.native, driver()
+    x0, p = (np.ascontiguousarray(a, dtype=float) for a in (x0, p))
+    out, stats, seconds = np.empty((samples, len(x0))), np.zeros(7, np.int64), np.zeros(2)
+    flag, t_fail = ctypes.c_int(0), ctypes.c_double(0.0)
+    per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
+    reached = native.gs_integrate(
+        model.dae, model.dae_work, model.jac_dae, model.jac_dae_work,
+        model.jac_dae_sparsity_out, compiled.jacobian().index_out("jac_ode_x"), len(x0),
+        x0.ctypes.data_as(DOUBLES), p.ctypes.data_as(DOUBLES), samples, ctypes.c_double(dt),
+        ctypes.c_double(settings.rtol), ctypes.c_double(settings.atol),
+        ctypes.c_double(settings.max_step), ctypes.c_long(per_sample),
+        ctypes.c_long(JACOBIAN_EVERY), out.ctypes.data_as(DOUBLES),
+        stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)), seconds.ctypes.data_as(DOUBLES),
+        ctypes.byref(flag), ctypes.byref(t_fail))
+    counted = dict(zip(COUNTERS, (int(v) for v in stats)))
+    counted |= {"t_wall_daeF": float(seconds[0]), "t_wall_jacF": float(seconds[1])}
+    if flag.value == 0:
+        return out, counted, ""
+    t0 = float(p[LAYOUT.slices()["t0"]][0])
+    name = FLAGS.get(flag.value, f"CVODES flag {flag.value}")
+    return out[:reached], counted, (name, t0 + t_fail.value, t0 + dt * reached)

@@ -1,0 +1,87 @@
+"""CVODES called directly (simulate/direct.py) against CasADi's interface: the same walk within
+the integrator's accuracy, the same failures, and CasADi's path wherever SUNDIALS is missing.
+
+CI installs SUNDIALS (libsundials-dev), so there the driver must build and these tests run
+it; on a machine without SUNDIALS's headers they skip, and every walk goes through CasADi."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import gaitsim
+from gaitsim.simulate import IntegratorSettings, direct, simulate
+from gaitsim.simulate.solver import STAT_KEYS, TIMES
+from test_dynamics import BUDGET, LOOSE, _drop
+
+needs_sundials = pytest.mark.skipif(direct.sundials_include() is None,
+                                    reason="no SUNDIALS headers (apt-get install libsundials-dev)")
+
+
+@needs_sundials
+def test_the_driver_builds_where_sundials_is():
+    assert direct.driver() is not None
+
+
+@pytest.fixture(scope="module")
+def both_paths():
+    """The default walk's first 2 s, directly and through CasADi."""
+    walk = gaitsim.Walk()
+    return [walk.run(2.0, IntegratorSettings(direct=flag)) for flag in (True, False)]
+
+
+@needs_sundials
+def test_both_paths_walk_the_same_within_the_accuracy(both_paths):
+    """The vertical ground reactions within 0.1 % of their peak (the speed work's bound,
+    tests/test_reference.py), the states within the reference test's bounds; the direct path
+    reuses the Jacobian, so it evaluates fewer than CasADi's one per linear-solver setup."""
+    fast, base = both_paths
+    assert fast.status == base.status == "complete"
+    peak = np.max(np.abs(base.grf[:, :, 2]))
+    assert np.max(np.abs(fast.grf[:, :, 2] - base.grf[:, :, 2])) < 1e-3 * peak
+    assert np.max(np.abs(fast.q - base.q)) < 2e-4 and np.max(np.abs(fast.qdot - base.qdot)) < 1e-2
+    assert set(STAT_KEYS) <= set(fast.solver_stats)
+    s = fast.solver_stats
+    assert 0 < s["n_call_jacF"] < s["nlinsetups"] <= s["nsteps"] < s["nfevals"]
+
+
+@needs_sundials
+@pytest.mark.parametrize("through", ["direct", "casadi"])
+def test_a_failure_keeps_every_sample_before_it_on_either_path(compiled, through):
+    """A drop with too few steps allowed per millisecond fails at the impact, named by its
+    flag, with every sample before it, on both paths."""
+    x0, params, pattern = _drop(compiled)
+    settings = IntegratorSettings(max_steps=BUDGET, chunk=0.02, direct=through == "direct",
+                                  **LOOSE)
+    result = simulate(compiled, x0, params, pattern, 1.0, settings, progress=False)
+    assert result.status == "failed" and "CV_TOO_MUCH_WORK" in result.message
+    at = float(result.message.split("failed at t = ")[1].split(" s")[0])
+    assert result.t[-1] < at < result.t[-1] + 1.0 / settings.sample_rate
+    assert 0.02 <= result.t[-1] < 0.1
+
+
+def test_without_sundials_a_walk_goes_through_casadi(monkeypatch):
+    """No SUNDIALS headers: the walk that asks for the driver is the CasADi path's to the bit."""
+    walk = gaitsim.Walk()
+    base = walk.run(0.3, IntegratorSettings(direct=False))
+    monkeypatch.setattr(direct, "sundials_include", lambda: None)
+    direct.driver.cache_clear()
+    try:
+        asked = walk.run(0.3, IntegratorSettings(direct=True))
+    finally:
+        direct.driver.cache_clear()
+    assert np.array_equal(asked.q, base.q) and asked.solver_stats == base.solver_stats
+
+
+def test_each_chunk_reports_the_time_in_the_rhs_and_the_jacobian(compiled):
+    """Both paths give the seconds spent in the RHS and the Jacobian (benchmarks/walk.py)."""
+    from gaitsim.simulate.solver import integrate_chunk
+
+    x0, params, pattern = _drop(compiled)
+    from gaitsim.dynamics import pack_parameters
+
+    p = pack_parameters(params, pattern, 0.0)
+    for flag in (True, False):
+        _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
+                                            replace(IntegratorSettings(), direct=flag))
+        assert not failure and all(stats[k] > 0 for k in TIMES)
