@@ -12,9 +12,11 @@ against the trial's inverse dynamics (`gaitsim inverse`).  The column "seen" say
 searches used the trial: only a trial that none has seen measures validity out of sample.
 With --gains, the gains of another search: benchmarks/gains/ holds searches that left a subject
 out (each file says how it was found), so that subject is walked on gains that never saw it.
+--loso walks each subject on the search that left it out (LEFT_OUT; the shipped gains for
+those no shipped search has seen).
 
     python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--feedforward]
-        [--gains FILE] [--json FILE]
+        [--gains FILE | --loso] [--json FILE]
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import argparse
 import hashlib
 import json
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import gaitsim
@@ -52,15 +54,18 @@ class Trial:
 
     def seen_by(self, gains: Path | None) -> str:
         """Which searches used this trial: the shipped ones (gains None), or the pads' and the
-        search of a tuned-gains file, from its settings (its --patterns, each a pattern file
-        whose provenance names the motion fitted; every search walks the default pattern,
-        subject01's)."""
+        search of a tuned-gains file, from its settings (its --pattern and --patterns, each a
+        pattern file whose provenance names the motion fitted; without --pattern a search walks
+        the default pattern, subject01's)."""
         if gains is None:
             return self.seen
         default = self.motion.parent.name == "opensim_subject01_treadmill"
-        patterns = json.loads(gains.read_text())["method"]["settings"].get("patterns", [])
+        settings = json.loads(gains.read_text())["method"]["settings"]
+        nominal = settings.get("pattern", "")
+        patterns = [nominal] * bool(nominal) + settings.get("patterns", [])
         fitted = [_fitted_to(p.split("@")[0].split(" (")[0], self.motion) for p in patterns]
-        used = [f"its pattern: {gains.name}'s tune"] if default or True in fitted else []
+        walked = (default and not nominal) or True in fitted
+        used = [f"its pattern: {gains.name}'s tune"] if walked else []
         if None in fitted:
             used.append("perhaps: a pattern file of the search is not here to read")
         if default:
@@ -92,6 +97,11 @@ SUBJECTS = (
     Trial("Uhlrich subject1 (treadmill)", TRIALS / "uhlrich_subject1_treadmill/results_ik.sto",
           TRIALS / "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None, "nothing"),
 )
+
+
+GAINS = Path(__file__).parent / "gains"
+LEFT_OUT = {"subject01 (treadmill)": GAINS / "heelpad_without_subject01.json",
+            "subject11 (overground)": GAINS / "heelpad_without_subject11.json"}
 
 
 @dataclass(frozen=True)
@@ -198,13 +208,18 @@ def main() -> None:
     parser.add_argument("--gains", type=Path, help="a tuned-gains file of `gaitsim tune` "
                         "(default: the foot's shipped gains); the column seen says which "
                         "trials its search walked")
+    parser.add_argument("--loso", action="store_true", help="each subject on the gains of the "
+                        "search that left it out (leave one subject out)")
     parser.add_argument("--json", help="also write the rows as JSON here")
     args = parser.parse_args()
+    if args.loso and args.gains:
+        parser.error("--loso chooses the gains of each subject: give no --gains with it")
     variant = Variant(args.foot, args.adapt, args.feedforward, args.gains)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, trial in enumerate(SUBJECTS):
-            rows.append(walked(trial, variant, args.duration, Path(tmp) / str(i)))
+            chosen = replace(variant, gains=LEFT_OUT.get(trial.name)) if args.loso else variant
+            rows.append(walked(trial, chosen, args.duration, Path(tmp) / str(i)))
             print(f"{trial.name}: {rows[-1]['status']}", flush=True)
     print(table(rows, args.duration))
     if args.json:

@@ -71,30 +71,27 @@ class TuneSettings:
                                 "lateral distance from its pattern's path, averaged over each "
                                 "walk's last stride (the walk's lateral drift); 0: not counted "
                                 "beyond the deviation")
-    pattern: str = ""  # the nominal walk's gait pattern JSON, "FILE" or "FILE@HEIGHTxMASS" (on
-    # that scaled body), which the contact variations and the scaled subjects walk too; "": the
-    # shipped default pattern (subject01's), so that a search can leave subject01 out
+    pattern: str = ""  # the nominal walk's, its contact variations' and scaled subjects' gait
+    # pattern JSON, "FILE[@HEIGHTxMASS]" ("": the default, subject01's: a search can leave it out)
     patterns: tuple = ()  # gait pattern JSON files the subject also walks (nominal contact), so
     # that the gains are not one pattern's; "FILE@HEIGHTxMASS" walks it on that scaled body
-    replays: tuple = ()  # rates (0.5-2) at which every pattern walked, the subject's own and
-    # each of patterns, is also replayed (GaitPattern.replayed), so that the gains are not one
-    # pace's
+    replays: tuple = ()  # rates (0.5-2) at which every pattern walked is also replayed
+    # (GaitPattern.replayed), so that the gains are not one pace's
     pushes: tuple = ()  # (direction, phase) of robustness.DIRECTIONS and a share of the stride:
     # the nominal walk also walks push_walk seconds pushed there by push_impulse over 0.1 s
     push_impulse: float = param(15.0, "N s", 0.0, 500.0, "each push of pushes")
     push_walk: float = param(8.0, "s", 1.0, 600.0, "each pushed walk (the push lands in its "
                              "fourth stride)")
-    hold: tuple = ()  # names of walking.TUNABLE held at their start values: the search moves
-    # the others
-    start: tuple = ()  # (name, value) of every gain of walking.TUNABLE that the search starts
-    # from (control.tuned.read_gains of an earlier tuning); (): the foot's shipped gains
+    hold: tuple = ()  # names of walking.TUNABLE held at their start values
+    start: tuple = ()  # (name, value) of each gain of walking.TUNABLE to start from; (): the
+    # foot's shipped gains
     adapt: bool = False  # every pattern adapted to its body first (walking/adaptation.py)
 
     def __post_init__(self):
         check(self, "tune.")
-        if self.pattern and self.grf_weight > 0:
-            raise InputError("is against subject01's plates, which walk the default pattern: "
-                             "give no nominal pattern with it", where="tune.grf_weight")
+        if self.pattern and self.grf_weight > 0:  # the plates are subject01's
+            raise InputError("needs the default pattern: give no --pattern with it",
+                             where="tune.grf_weight")
         unknown = sorted(set(self.hold) - set(TUNABLE))
         if unknown or len(set(TUNABLE) - set(self.hold)) < 2:  # CMA-ES: two dimensions or more
             raise InputError(f"must name gains of {', '.join(TUNABLE)} and leave two or more "
@@ -138,10 +135,8 @@ def pattern_body(item: str) -> tuple[str, float | None, float | None]:
 
 
 def _walks(subject, settings: TuneSettings) -> dict:
-    """The nominal walk (key None: the subject's, of settings.pattern), its scaled bodies' (key
-    (height, mass)), its walks of the other patterns (key the patterns item) and the replays
-    of the nominal pattern and of each other (key (None or the item, rate)); subject: as
-    _subject takes it."""
+    """The nominal walk (key None, of settings.pattern), the scaled bodies' (key (height, mass)),
+    the other patterns' (key the item) and the replays of each (key (None or item, rate))."""
     subject, adapt = _subject(subject), settings.adapt
     path, height, mass = pattern_body(settings.pattern) if settings.pattern else (None,) * 3
     walks = {None: Walk(subject, pattern=path, height=height, mass=mass, adapt=adapt)} | {
@@ -164,10 +159,8 @@ def tuning_key(subject: Subject, settings: TuneSettings) -> str:
 
 @cache
 def prepared(key: str) -> dict:
-    """What a worker needs for the candidates of one tuning (key: its subject and settings as
-    JSON), made once per process: the cached models loaded, and the pattern and the start
-    fitted to each body and stiffness k walked (the static penetration depends on it), as a walk
-    with that k does."""
+    """What a worker needs for one tuning's candidates (key: its subject and settings as JSON),
+    once per process: the models loaded, the pattern and start fitted to each body and k."""
     spec = json.loads(key)
     subject = subject_from_dict(spec["subject"])
     settings = TuneSettings(**{k: tuple(tuple(x) if isinstance(x, list) else x for x in v)
@@ -269,11 +262,10 @@ def tune(subject_path=None, settings: TuneSettings = TuneSettings(), workers: in
             "gains": _gains(best, origin, free(settings)), "cost": float(es.result.fbest),
             "history": history, "start": origin,
             "method": {"optimizer": "CMA-ES (cma package)", "settings": vars(settings),
-                       "workers": scheduler or workers, "weights": {"fall": FALL_WEIGHT,
-                                                       "effort": EFFORT_WEIGHT,
-                                                       "deviation": DEVIATION_WEIGHT,
-                                                       "grf": settings.grf_weight,
-                                                       "drift": settings.drift_weight},
+                       "workers": scheduler or workers, "weights": {
+                           "fall": FALL_WEIGHT, "effort": EFFORT_WEIGHT,
+                           "deviation": DEVIATION_WEIGHT, "grf": settings.grf_weight,
+                           "drift": settings.drift_weight},
                        "grf_stances_before_s": TUNE_PLATES_UNTIL}}
 
 
