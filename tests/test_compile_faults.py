@@ -218,3 +218,13 @@ def test_an_empty_gaitsim_cache_means_the_default_folder(tmp_path, monkeypatch):
     monkeypatch.setenv("HOME", str(tmp_path))
     monkeypatch.setenv("GAITSIM_CACHE", "")
     assert cache_module.cache_dir() == tmp_path / ".cache" / "gaitsim"
+
+
+def test_a_failing_compiler_s_message_in_any_encoding_is_reported():
+    """gcc quotes names in UTF-8 quotes; under an ASCII locale its message must still make the
+    RuntimeError that names the command, not a decoding error."""
+    fails = [sys.executable, "-c",
+             "import sys; sys.stderr.buffer.write(b'\\xe2\\x80\\x98x\\xe2\\x80\\x99 \\xff'); "
+             "sys.exit(1)"]
+    with pytest.raises(RuntimeError, match="compiling the model failed"):
+        build.run_compiler([fails])

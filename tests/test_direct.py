@@ -85,3 +85,20 @@ def test_each_chunk_reports_the_time_in_the_rhs_and_the_jacobian(compiled):
         _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
                                             replace(IntegratorSettings(), direct=flag))
         assert not failure and all(stats[k] > 0 for k in TIMES)
+
+
+def test_a_driver_that_does_not_build_leaves_the_walks_to_casadi(monkeypatch, tmp_path,
+                                                                  capsys):
+    """SUNDIALS's headers found but unusable (here an empty cvodes.h): the build fails, a note
+    says so once, and walks go through CasADi."""
+    (tmp_path / "include" / "cvodes").mkdir(parents=True)
+    (tmp_path / "include" / "cvodes" / "cvodes.h").write_text("")
+    monkeypatch.setenv("GAITSIM_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(direct, "sundials_include", lambda: tmp_path / "include")
+    direct.driver.cache_clear()
+    try:
+        assert direct.driver() is None and direct.driver() is None
+    finally:
+        direct.driver.cache_clear()
+    assert capsys.readouterr().err.count("did not build; integrating through CasADi") == 1
+    assert not list((tmp_path / "cache").glob("*.so"))

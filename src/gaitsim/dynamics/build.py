@@ -205,7 +205,7 @@ def _compile(commands: list[list[str]]) -> None:
     interrupts the wait (a signal's exception, a failed command) kills every group first, so
     that no compiler outlives the build."""
     jobs = [subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                             process_group=0) for cmd in commands]
+                             errors="replace", process_group=0) for cmd in commands]
     try:
         for cmd, job in zip(commands, jobs):
             stderr = job.communicate()[1]

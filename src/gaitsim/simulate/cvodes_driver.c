@@ -5,7 +5,8 @@
    - the Newton system is solved by its Schur complement.  CVODES's matrix is A = I - g J with
      J = [[0, I], [Jq, Jv]] (dynamics/newton.py), so A = [[I, -g I], [A21, A22]]; eliminating
      the first block row leaves S x2 = b2 - A21 b1, S = A22 + g A21 (n/2 square), and
-     x1 = b1 + g x2: one LU of half the size, an eighth of the work;
+     x1 = b1 + g x2: one LU of half the size, an eighth of the work.  The matrices CVODES keeps
+     are stored so (Block below): the two scalars of the upper blocks and the lower half;
    - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
      steps, where CasADi evaluates it at every linear-solver setup.
    Written for SUNDIALS 6 and 7. */
@@ -16,7 +17,6 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
 typedef long long int cint; /* casadi_int */
 typedef int (*cfun)(const double **arg, double **res, cint *iw, double *w, int mem);
@@ -50,6 +50,65 @@ static void clear(Model *m) {
   for (i = 0; i < m->n_res; i++) m->res[i] = 0;
 }
 
+/* A matrix [[d I, u I], [L]] (L: the lower h x 2h half, column-major), the shape of J and of
+   A = I - g J: CVODES copies, zeroes and scales its matrices at every linear-solver setup, and
+   these operations touch half the numbers a dense matrix has. */
+typedef struct { sunindextype h; sunrealtype d, u, *low; } Block;
+#define BLOCK(A) ((Block *)(A)->content)
+
+static SUNMatrix block_new(sunindextype h, SUNContext ctx);
+static SUNMatrix_ID block_id(SUNMatrix A) { (void)A; return SUNMATRIX_CUSTOM; }
+static SUNMatrix block_clone(SUNMatrix A) { return block_new(BLOCK(A)->h, A->sunctx); }
+
+static void block_destroy(SUNMatrix A) {
+  if (A->content) { free(BLOCK(A)->low); free(A->content); }
+  A->content = NULL;
+  SUNMatFreeEmpty(A);
+}
+
+static int block_zero(SUNMatrix A) {
+  Block *b = BLOCK(A);
+  b->d = b->u = 0.0;
+  memset(b->low, 0, 2 * b->h * b->h * sizeof(sunrealtype));
+  return 0;
+}
+
+static int block_copy(SUNMatrix A, SUNMatrix B) { /* B = A */
+  Block *a = BLOCK(A), *b = BLOCK(B);
+  b->d = a->d; b->u = a->u;
+  memcpy(b->low, a->low, 2 * a->h * a->h * sizeof(sunrealtype));
+  return 0;
+}
+
+static int block_scaleaddi(sunrealtype c, SUNMatrix A) { /* A = c A + I */
+  Block *b = BLOCK(A);
+  sunindextype i, h = b->h;
+  b->d = c * b->d + 1.0; b->u *= c;
+  for (i = 0; i < 2 * h * h; i++) b->low[i] *= c;
+  for (i = 0; i < h; i++) b->low[(h + i) * h + i] += 1.0;
+  return 0;
+}
+
+static int block_scaleadd(sunrealtype c, SUNMatrix A, SUNMatrix B) { /* A = c A + B */
+  Block *a = BLOCK(A), *b = BLOCK(B);
+  sunindextype i;
+  a->d = c * a->d + b->d; a->u = c * a->u + b->u;
+  for (i = 0; i < 2 * a->h * a->h; i++) a->low[i] = c * a->low[i] + b->low[i];
+  return 0;
+}
+
+static SUNMatrix block_new(sunindextype h, SUNContext ctx) {
+  SUNMatrix A = SUNMatNewEmpty(ctx);
+  Block *b = (Block *)malloc(sizeof *b);
+  b->h = h; b->d = b->u = 0.0;
+  b->low = (sunrealtype *)calloc(2 * h * h, sizeof(sunrealtype));
+  A->content = b;
+  A->ops->getid = block_id; A->ops->clone = block_clone; A->ops->destroy = block_destroy;
+  A->ops->zero = block_zero; A->ops->copy = block_copy; A->ops->scaleadd = block_scaleadd;
+  A->ops->scaleaddi = block_scaleaddi;
+  return A;
+}
+
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   Model *m = (Model *)user;
   double tt = t, start = now(), *f = N_VGetArrayPointer(ydot);
@@ -66,11 +125,14 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   return 0;
 }
 
+/* J into a Block: its upper half must be [0, I] (dynamics/newton.py); anything else there is
+   an error that stops the integration. */
 static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
                N_Vector t1, N_Vector t2, N_Vector t3) {
   Model *m = (Model *)user;
+  Block *b = BLOCK(J);
   double tt = t, start = now();
-  cint c, k, ncol = m->jsp[1];
+  cint c, k, ncol = m->jsp[1], h = b->h;
   const cint *colind = m->jsp + 2, *row = m->jsp + 2 + ncol + 1;
   (void)t1; (void)t2; (void)t3;
   clear(m);
@@ -78,14 +140,19 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
   m->arg[5] = N_VGetArrayPointer(fy);
   m->res[m->jac_out] = m->jx;
   if (m->jac(m->arg, m->res, m->iw, m->w, 0)) return -1;
-  SUNMatZero(J);
+  block_zero(J);
+  b->u = 1.0;
   for (c = 0; c < ncol; c++)
-    for (k = colind[c]; k < colind[c + 1]; k++) SM_ELEMENT_D(J, row[k], c) = m->jx[k];
+    for (k = colind[c]; k < colind[c + 1]; k++) {
+      if (row[k] >= h) b->low[c * h + row[k] - h] = m->jx[k];
+      else if (m->jx[k] != (c == row[k] + h ? 1.0 : 0.0)) return -1;
+    }
   m->t_jac += now() - start; m->n_jac++;
   return 0;
 }
 
-/* The Schur-complement linear solver (above). */
+/* The Schur-complement linear solver (above), on a Block A = [[d I, u I], [A21, A22]]:
+   S = A22 - (u / d) A21, S x2 = b2 - A21 b1 / d, x1 = (b1 - u x2) / d. */
 typedef struct { sunindextype h; sunrealtype **s; sunindextype *piv; sunrealtype *r; } Schur;
 
 static SUNLinearSolver_Type schur_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
@@ -93,27 +160,29 @@ static SUNLinearSolver_ID schur_id(SUNLinearSolver S) { (void)S; return SUNLINEA
 
 static int schur_setup(SUNLinearSolver LS, SUNMatrix A) {
   Schur *c = (Schur *)LS->content;
+  Block *a = BLOCK(A);
   sunindextype h = c->h, i, j;
-  sunrealtype g = -SM_ELEMENT_D(A, 0, h);
+  sunrealtype r = a->u / a->d;
   for (j = 0; j < h; j++)
-    for (i = 0; i < h; i++)
-      c->s[j][i] = SM_ELEMENT_D(A, h + i, h + j) + g * SM_ELEMENT_D(A, h + i, j);
+    for (i = 0; i < h; i++) c->s[j][i] = a->low[(h + j) * h + i] - r * a->low[j * h + i];
   return SUNDlsMat_denseGETRF(c->s, h, h, c->piv) ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 
 static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b,
                        sunrealtype tol) {
   Schur *c = (Schur *)LS->content;
+  Block *a = BLOCK(A);
   sunindextype h = c->h, i, j;
-  sunrealtype g = -SM_ELEMENT_D(A, 0, h), *xs = N_VGetArrayPointer(x), *bs = N_VGetArrayPointer(b);
+  sunrealtype *xs = N_VGetArrayPointer(x), *bs = N_VGetArrayPointer(b);
   (void)tol;
-  for (i = 0; i < h; i++) {
-    sunrealtype r = bs[h + i];
-    for (j = 0; j < h; j++) r -= SM_ELEMENT_D(A, h + i, j) * bs[j];
-    c->r[i] = r;
+  for (i = 0; i < h; i++) c->r[i] = bs[h + i];
+  for (j = 0; j < h; j++) {
+    sunrealtype bj = bs[j] / a->d;
+    const sunrealtype *col = a->low + j * h;
+    for (i = 0; i < h; i++) c->r[i] -= col[i] * bj;
   }
   SUNDlsMat_denseGETRS(c->s, h, c->piv, c->r);
-  for (i = 0; i < h; i++) { xs[i] = bs[i] + g * c->r[i]; xs[h + i] = c->r[i]; }
+  for (i = 0; i < h; i++) { xs[h + i] = c->r[i]; xs[i] = (bs[i] - a->u * c->r[i]) / a->d; }
   return SUNLS_SUCCESS;
 }
 
@@ -188,7 +257,7 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetUserData(mem, &m);
   CVodeSetMaxStep(mem, max_step);
   CVodeSetMaxNumSteps(mem, max_steps);
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
+  SUNMatrix A = block_new(n / 2, ctx);
   SUNLinearSolver LS = schur_solver(n, ctx);
   CVodeSetLinearSolver(mem, LS, A);
   CVodeSetJacFn(mem, jac);

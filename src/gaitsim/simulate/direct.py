@@ -27,9 +27,9 @@ from gaitsim.dynamics.cache import cached_build, load_private
 from gaitsim.simulate.settings import IntegratorSettings
 
 SOURCE = Path(__file__).with_name("cvodes_driver.c")
-LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_sunmatrixdense"),
-             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_sunmatrixdense",
-              "-lsundials_core"))  # SUNDIALS 6, then 7 (its core library apart)
+LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial"),
+             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core"))  # SUNDIALS 6,
+# then 7 (its core library apart)
 JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
 # fails Newton more often than it saves: docs/model.md)
 COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails", "n_call_jacF")
