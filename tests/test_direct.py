@@ -43,6 +43,7 @@ def test_both_paths_walk_the_same_within_the_accuracy(both_paths):
     assert set(STAT_KEYS) <= set(fast.solver_stats)
     s = fast.solver_stats
     assert 0 < s["n_call_jacF"] < s["nlinsetups"] <= s["nsteps"] < s["nfevals"]
+    assert s["direct_chunks"] == 4 and base.solver_stats["direct_chunks"] == 0  # 0.5 s each
 
 
 @needs_sundials

@@ -142,7 +142,8 @@ def report(name: str, run: Run, folder: ResultsFolder) -> int:
     simulated = folder.t_span[1] - folder.t_span[0]
     wall = max(run.wall_seconds, 1e-9)
     print(f"{name}: {run.status}, {simulated:.3f} s simulated in {wall:.2f} s "
-          f"({simulated / wall:.1f}x real time), {run.solver_stats['nsteps']} steps; "
+          f"({simulated / wall:.1f}x real time), {run.solver_stats['nsteps']} steps "
+          f"({'CVODES directly' if run.solver_stats['direct_chunks'] else 'through CasADi'}); "
           f"results in {folder.path}")
     if run.status == "complete":
         return 0

@@ -29,11 +29,11 @@ def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
     map held fixed), and its hand-over between the legs, which follows the feet's contact
     forces (without it Newton failed on a third of the start's steps, docs/model.md).
     M^-1 is applied by solving with M along the kinematic tree (tree.py), in fewer operations
-    than biorbd's M^-1 times both matrices.  CVODES needs the Jacobian only for its Newton iterations; the error test on f sets the
-    accuracy.  Dropping the slow terms (dM/dq, Coriolis and gravity, the
-    stabilisers' dependence on the state, the friction's on q through the points'
-    velocities) changes results only within the tolerance, and halves the compile time
-    against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero:
+    than biorbd's M^-1 times both matrices.  CVODES needs the Jacobian only for its Newton
+    iterations; the error test on f sets the accuracy.  Dropping the slow terms (dM/dq,
+    Coriolis and gravity, the stabilisers' dependence on the state, the friction's on q through
+    the points' velocities) changes results only within the tolerance, and halves the compile
+    time against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero:
     gaitsim never asks for sensitivities.
     """
     t, x, p = model.symbols

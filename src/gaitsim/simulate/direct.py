@@ -5,9 +5,9 @@ CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver s
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
 most JACOBIAN_EVERY steps) and solves the Newton system by its n_q square Schur complement.
 The BDF method, tolerances, step bound and output times are CasADi's, and so is the accuracy,
-which the error test keeps; the walk takes half the time (docs/model.md).  The driver is
-compiled once per machine into the compiled models' cache; without SUNDIALS, or where it does
-not build, chunks go through CasADi (solver.py) as before.
+which the error test keeps; the walk takes about three quarters of the time (docs/model.md).
+The driver is compiled once per machine into the compiled models' cache; without SUNDIALS, or
+where it does not build, chunks go through CasADi (solver.py).
 """
 
 from __future__ import annotations
@@ -114,7 +114,8 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
         stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)), seconds.ctypes.data_as(DOUBLES),
         ctypes.byref(flag), ctypes.byref(t_fail))
     counted = dict(zip(COUNTERS, (int(v) for v in stats)))
-    counted |= {"t_wall_daeF": float(seconds[0]), "t_wall_jacF": float(seconds[1])}
+    counted |= {"direct_chunks": 1, "t_wall_daeF": float(seconds[0]),
+                "t_wall_jacF": float(seconds[1])}
     if flag.value == 0:
         return out, counted, ""
     t0 = float(p[LAYOUT.slices()["t0"]][0])

@@ -23,8 +23,8 @@ class IntegratorSettings:
                            "in seconds instead of grinding on)")
 
     direct: bool = True  # CVODES called directly where the machine has SUNDIALS (direct.py:
-    # Jacobian reuse and a Schur-complement Newton solve, half the time), else through CasADi;
-    # False: always through CasADi
+    # Jacobian reuse and a Schur-complement Newton solve, about three quarters of the time),
+    # else through CasADi; False: always through CasADi
 
     def __post_init__(self):
         check(self, "integrator.")
