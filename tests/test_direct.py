@@ -103,3 +103,19 @@ def test_a_driver_that_does_not_build_leaves_the_walks_to_casadi(monkeypatch, tm
         direct.driver.cache_clear()
     assert capsys.readouterr().err.count("did not build; integrating through CasADi") == 1
     assert not list((tmp_path / "cache").glob("*.so"))
+
+
+@pytest.mark.parametrize("through", [True, False])
+def test_a_start_that_is_not_finite_fails_at_once_on_either_path(through):
+    """A NaN in the start state: no sample, and the failure named and said in words."""
+    from gaitsim.dynamics import pack_parameters
+    from gaitsim.simulate.solver import integrate_chunk
+
+    walk = gaitsim.Walk()
+    x0 = np.array(walk.x0, dtype=float)
+    x0[3] = np.nan
+    x, _, failure = integrate_chunk(walk.compiled, x0, pack_parameters(walk.params, walk.pattern,
+                                                                        0.0), 50, 1e-3,
+                                    IntegratorSettings(direct=through))
+    assert len(x) == 0
+    assert "CV_FIRST_RHSFUNC_ERR: the right-hand side is not finite at the start" in failure

@@ -92,6 +92,8 @@ FLAGS = {
     "CV_LSETUP_FAIL": "the linear solver setup failed",
     "CV_LSOLVE_FAIL": "the linear solver failed",
     "CV_RHSFUNC_FAIL": "the right-hand side failed (NaN or infinity)",
+    "CV_FIRST_RHSFUNC_ERR": "the right-hand side is not finite at the start (NaN or infinity "
+                            "in the state or the parameters)",
     "CV_REPTD_RHSFUNC_ERR": "the right-hand side failed repeatedly (NaN or infinity)",
     "CV_UNREC_RHSFUNC_ERR": "the right-hand side failed (NaN or infinity) and could not "
                             "recover",
