@@ -36,6 +36,7 @@ from gaitsim.control.tuned import read_gains
 from gaitsim.reports.inverse import inverse_dynamics
 from gaitsim.reports.validation import NothingToCompare, validate_folder
 from gaitsim.results.folder import ResultsFolder
+from gaitsim.studies.tuning import pattern_body
 from gaitsim.walk import FIGURES
 from gaitsim.walking.gains import walk_parameters
 
@@ -63,7 +64,7 @@ class Trial:
         settings = json.loads(gains.read_text())["method"]["settings"]
         nominal = settings.get("pattern", "")
         patterns = [nominal] * bool(nominal) + settings.get("patterns", [])
-        fitted = [_fitted_to(p.split("@")[0].split(" (")[0], self.motion) for p in patterns]
+        fitted = [_fitted_to(pattern_body(p)[0], self.motion) for p in patterns]
         walked = (default and not nominal) or True in fitted
         used = [f"its pattern: {gains.name}'s tune"] if walked else []
         if None in fitted:
@@ -130,6 +131,7 @@ def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
     if trial.height is None and stature is None:
         raise SystemExit(f"{trial.name}: no complete stance to estimate its height from")
     height = trial.height or stature["height_m"]
+
     def walk_with(feedforward=None):
         return gaitsim.Walk(pattern=fitted.pattern, params=variant.params(), height=height,
                             mass=trial.mass, foot=variant.foot, adapt=variant.adapt,
@@ -141,7 +143,8 @@ def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
     run, summary = walk.run_to(folder, duration)
     ground = walk.pattern.provenance["ground"]
     strike = ground.get("at_measured_heel_strike_mm")  # the heel points' depths, as fit reports
-    row = {"subject": trial.name, "seen": trial.seen_by(variant.gains), "height_m": height, "mass_kg": trial.mass,
+    row = {"subject": trial.name, "seen": trial.seen_by(variant.gains), "height_m": height,
+           "mass_kg": trial.mass,
            "status": run.status, "walked_s": folder.t_span[1] - folder.t_span[0],
            "lateral_drift_m": summary["lateral_drift_m"],
            "heel_height_at_measured_strike_mm": None if strike is None else

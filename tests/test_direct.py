@@ -4,14 +4,13 @@ the integrator's accuracy, the same failures, and CasADi's path wherever SUNDIAL
 CI installs SUNDIALS (libsundials-dev), so there the driver must build and these tests run
 it; on a machine without SUNDIALS's headers they skip, and every walk goes through CasADi."""
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
 import gaitsim
 from gaitsim.simulate import IntegratorSettings, direct, simulate
-from gaitsim.simulate.solver import STAT_KEYS, TIMES
+from gaitsim.dynamics import pack_parameters
+from gaitsim.simulate.solver import STAT_KEYS, TIMES, integrate_chunk
 from test_dynamics import BUDGET, LOOSE, _drop
 
 needs_sundials = pytest.mark.skipif(direct.sundials_include() is None,
@@ -76,15 +75,11 @@ def test_without_sundials_a_walk_goes_through_casadi(monkeypatch):
 
 def test_each_chunk_reports_the_time_in_the_rhs_and_the_jacobian(compiled):
     """Both paths give the seconds spent in the RHS and the Jacobian (benchmarks/walk.py)."""
-    from gaitsim.simulate.solver import integrate_chunk
-
     x0, params, pattern = _drop(compiled)
-    from gaitsim.dynamics import pack_parameters
-
     p = pack_parameters(params, pattern, 0.0)
     for flag in (True, False):
         _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
-                                            replace(IntegratorSettings(), direct=flag))
+                                            IntegratorSettings(direct=flag))
         assert not failure and all(stats[k] > 0 for k in TIMES)
 
 
@@ -108,9 +103,6 @@ def test_a_driver_that_does_not_build_leaves_the_walks_to_casadi(monkeypatch, tm
 @pytest.mark.parametrize("through", [True, False])
 def test_a_start_that_is_not_finite_fails_at_once_on_either_path(through):
     """A NaN in the start state: no sample, and the failure named and said in words."""
-    from gaitsim.dynamics import pack_parameters
-    from gaitsim.simulate.solver import integrate_chunk
-
     walk = gaitsim.Walk()
     x0 = np.array(walk.x0, dtype=float)
     x0[3] = np.nan

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from gaitsim.dynamics import build as build_module
+from gaitsim.dynamics import cache as cache_module
 from gaitsim.body.subject import default_subject_path, load_subject
 from gaitsim.cli import main
 from gaitsim.common.errors import InputError
@@ -151,7 +152,7 @@ def _cached(compiled, tmp_path, monkeypatch):
     def fake_build(model, cc, lib):  # the real build takes half a minute: install a good copy
         builds.append(lib)
         shutil.copy(compiled.library, tmp_path / "built.so")
-        build_module.install(tmp_path / "built.so", lib)
+        cache_module.install(tmp_path / "built.so", lib)
 
     monkeypatch.setattr(build_module, "_build", fake_build)
     return tmp_path / compiled.library.name, builds

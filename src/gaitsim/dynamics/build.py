@@ -9,14 +9,12 @@ before the exception goes on."""
 from __future__ import annotations
 
 import ctypes
-import fcntl
 import hashlib
 import os
 import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -27,7 +25,7 @@ import numpy as np
 
 from gaitsim.common.version import VERSION
 from gaitsim.dynamics.equations import Model
-from gaitsim.dynamics.cache import cache_folder, check_entry, install
+from gaitsim.dynamics.cache import built_into, cache_folder, cached, private_copy
 from gaitsim.dynamics.layout import LAYOUT
 from gaitsim.dynamics.newton import dae_jacobian
 
@@ -136,46 +134,26 @@ def compile_model(model: Model, *, log=sys.stderr) -> CompiledModel:
               "about 15x slower", file=log)
         return CompiledModel(model, model.dae_function(), model.output_function(), False, 0.0)
     lib = cache_folder() / f"gaitsim_{cache_key(model)}.so"
-    for entry in (lib, lib.with_suffix(".sha256"), lib.with_suffix(".lock")):
-        check_entry(entry)
-    start = time.perf_counter()
-    built = 0.0
-    with open(lib.with_suffix(".lock"), "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)  # one builder at a time; the others then load its result
-        functions = _load(lib)
-        if functions is None:
-            print(f"gaitsim: compiling the model (once per subject) into {lib}", file=log)
-            _build(model, cc, lib)
-            built = time.perf_counter() - start
-            functions = _load(lib)
-        if functions is None:
-            raise RuntimeError(f"the library just built does not match its digest: {lib}")
-    dae, outputs, jac, native = functions
-    return CompiledModel(model, dae, outputs, True, built, lib, jac, native)
+    built = []
+
+    def build(target: Path) -> None:
+        print(f"gaitsim: compiling the model (once per subject) into {target}", file=log)
+        start = time.perf_counter()
+        _build(model, cc, target)
+        built.append(time.perf_counter() - start)
+
+    dae, outputs, jac, native = cached(lib, build, _load)
+    return CompiledModel(model, dae, outputs, True, sum(built), lib, jac, native)
 
 
 def _load(lib: Path) -> tuple | None:
     """dae, outputs and jac_dae from a private copy of lib, and the copy loaded for ctypes (the
-    same mapping), or None when lib is missing or its copy does not match the recorded
-    digest.  The copy is removed once loaded: its mapping stays, with no file left."""
-    try:
-        record = lib.with_suffix(".sha256").read_text().strip()
-        data = lib.read_bytes()
-    except (OSError, UnicodeDecodeError):
-        return None
-    if hashlib.sha256(data).hexdigest() != record:
-        return None
-    with tempfile.TemporaryDirectory(prefix="gaitsim-load-") as tmp:
-        copy = Path(tmp) / lib.name
-        copy.write_bytes(data)
+    same mapping), or None when lib is missing or damaged (cache.private_copy)."""
+    with private_copy(lib) as copy:
+        if copy is None:
+            return None
         functions = tuple(ca.external(name, str(copy)) for name in ("dae", "outputs", "jac_dae"))
         return (*functions, ctypes.CDLL(str(copy)))
-
-
-def run_compiler(commands: list[list[str]]) -> None:
-    """Run compiler commands in parallel (as the model's build does); RuntimeError on a
-    failure."""
-    _compile(commands)
 
 
 def _build(model: Model, cc: str, lib: Path) -> None:
@@ -184,23 +162,25 @@ def _build(model: Model, cc: str, lib: Path) -> None:
     dae = model.dae_function()
     units = {"gaitsim_rhs": [dae, model.output_function()],
              "gaitsim_jac": [dae_jacobian(model, dae)]}
-    with tempfile.TemporaryDirectory(dir=lib.parent) as tmp:
+
+    def make(out: Path) -> None:
+        tmp = out.parent
         commands, objects = [], []
         for name, functions in units.items():
             gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
             for f in functions:
                 gen.add(f)
-            gen.generate(tmp + os.sep)
-            objects.append(str(Path(tmp) / f"{name}.o"))
+            gen.generate(str(tmp) + os.sep)
+            objects.append(str(tmp / f"{name}.o"))
             commands.append([cc, "-c", "-fPIC", OPT_LEVEL, "-o", objects[-1],
-                             str(Path(tmp) / f"{name}.c")])
-        _compile(commands)
-        out = Path(tmp) / lib.name
-        _compile([[cc, "-shared", "-o", str(out), *objects, "-lm"]])
-        install(out, lib)
+                             str(tmp / f"{name}.c")])
+        run_compiler(commands)
+        run_compiler([[cc, "-shared", "-o", str(out), *objects, "-lm"]])
+
+    built_into(lib, make)
 
 
-def _compile(commands: list[list[str]]) -> None:
+def run_compiler(commands: list[list[str]]) -> None:
     """Run the compiler commands in parallel, each in a process group of its own; whatever
     interrupts the wait (a signal's exception, a failed command) kills every group first, so
     that no compiler outlives the build."""

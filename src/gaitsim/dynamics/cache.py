@@ -5,12 +5,12 @@ file may be replaced, removed or truncated while a process runs on it)."""
 
 from __future__ import annotations
 
-import ctypes
 import fcntl
 import hashlib
 import os
 import stat
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 from gaitsim.common.errors import InputError
@@ -33,29 +33,50 @@ def check_entry(entry: Path) -> None:
                          "regular file; move it away", file=entry, where="cache folder")
 
 
-def cached_build(name: str, build) -> Path:
-    """A library of the cache folder by file name, built first by build(path) where it is
-    absent or does not match its digest; process-safe as compile_model is."""
-    folder = cache_folder()
-    lib = folder / name
+def cached(lib: Path, build, load):
+    """load(lib), building lib first by build(lib) where load finds it absent or damaged
+    (None): one process builds while the others wait on the library's lock, then load its
+    result.  build must leave the library with its digest (install); RuntimeError when the
+    library just built does not load."""
     for entry in (lib, lib.with_suffix(".sha256"), lib.with_suffix(".lock")):
         check_entry(entry)
     with open(lib.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        if not intact(lib):
-            with tempfile.TemporaryDirectory(dir=folder) as tmp:
-                out = Path(tmp) / name
-                build(out)
-                install(out, lib)
-    return lib
+        loaded = load(lib)
+        if loaded is None:
+            build(lib)
+            loaded = load(lib)
+        if loaded is None:
+            raise RuntimeError(f"the library just built does not match its digest: {lib}")
+    return loaded
 
 
-def load_private(lib: Path) -> ctypes.CDLL:
-    """lib loaded from a private copy, removed once loaded (as the model's library is)."""
+@contextmanager
+def private_copy(lib: Path):
+    """A private copy of lib to load from, or None when lib is missing or does not match its
+    recorded digest (a damaged library is never loaded: that can crash the process).  The
+    copy is removed on leaving: a mapping of it stays, with no file left."""
+    try:
+        record = lib.with_suffix(".sha256").read_text().strip()
+        data = lib.read_bytes()
+    except (OSError, UnicodeDecodeError):
+        yield None
+        return
+    if hashlib.sha256(data).hexdigest() != record:
+        yield None
+        return
     with tempfile.TemporaryDirectory(prefix="gaitsim-load-") as tmp:
         copy = Path(tmp) / lib.name
-        copy.write_bytes(lib.read_bytes())
-        return ctypes.CDLL(str(copy))
+        copy.write_bytes(data)
+        yield copy
+
+
+def built_into(lib: Path, make) -> None:
+    """make(path) writes a library into a temporary folder beside lib; it is then installed."""
+    with tempfile.TemporaryDirectory(dir=lib.parent) as tmp:
+        out = Path(tmp) / lib.name
+        make(out)
+        install(out, lib)
 
 
 def cache_folder() -> Path:

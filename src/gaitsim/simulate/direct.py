@@ -23,7 +23,7 @@ import numpy as np
 
 from gaitsim.dynamics import LAYOUT, CompiledModel
 from gaitsim.dynamics.build import OPT_LEVEL, find_compiler, run_compiler
-from gaitsim.dynamics.cache import cached_build, load_private
+from gaitsim.dynamics.cache import built_into, cache_folder, cached, private_copy
 from gaitsim.simulate.settings import IntegratorSettings
 
 SOURCE = Path(__file__).with_name("cvodes_driver.c")
@@ -32,7 +32,8 @@ LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial"),
 # then 7 (its core library apart)
 JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
 # fails Newton more often than it saves: docs/model.md)
-COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails", "n_call_jacF")
+COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
+            "n_call_jacF")  # CasADi's names for CVODES's counters, in the driver's order
 FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
          -4: "CV_CONV_FAILURE", -5: "CV_LINIT_FAIL", -6: "CV_LSETUP_FAIL", -7: "CV_LSOLVE_FAIL",
          -8: "CV_RHSFUNC_FAIL", -9: "CV_FIRST_RHSFUNC_ERR", -10: "CV_REPTD_RHSFUNC_ERR",
@@ -59,15 +60,23 @@ def _key(cc: str, include: Path) -> str:
 
 def _build(cc: str, include: Path, out: Path) -> None:
     """Compile and link the driver into out, with SUNDIALS 6's libraries or else 7's."""
-    failures = []
-    for libraries in LIBRARIES:
+    for libraries in LIBRARIES[:-1]:
         try:
-            run_compiler([[cc, "-shared", "-fPIC", OPT_LEVEL, f"-I{include}", "-o", str(out),
-                           str(SOURCE), *libraries, "-lm"]])
-            return
-        except RuntimeError as err:
-            failures.append(str(err))
-    raise RuntimeError(failures[-1])
+            return _link(cc, include, out, libraries)
+        except RuntimeError:
+            pass
+    _link(cc, include, out, LIBRARIES[-1])
+
+
+def _link(cc: str, include: Path, out: Path, libraries) -> None:
+    run_compiler([[cc, "-shared", "-fPIC", OPT_LEVEL, f"-I{include}", "-o", str(out),
+                   str(SOURCE), *libraries, "-lm"]])
+
+
+def _load(lib: Path) -> ctypes.CDLL | None:
+    """The driver from a private copy of lib (cache.private_copy), or None."""
+    with private_copy(lib) as copy:
+        return None if copy is None else ctypes.CDLL(str(copy))
 
 
 @cache
@@ -78,9 +87,9 @@ def driver() -> ctypes.CDLL | None:
     if cc is None or include is None:
         return None
     try:
-        lib = cached_build(f"gaitsim_cvodes_{_key(cc, include)}.so",
-                           lambda out: _build(cc, include, out))
-        native = load_private(lib)
+        lib = cache_folder() / f"gaitsim_cvodes_{_key(cc, include)}.so"
+        native = cached(lib, lambda target: built_into(
+            target, lambda out: _build(cc, include, out)), _load)
     except (RuntimeError, OSError) as err:
         print(f"gaitsim: SUNDIALS found in {include} but its direct driver did not build; "
               f"integrating through CasADi ({str(err).splitlines()[0]})", file=sys.stderr)
@@ -95,10 +104,11 @@ def available(compiled: CompiledModel) -> bool:
 
 
 def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
-                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
-    """As solver.integrate_chunk: the states at the chunk's samples, the solver's counters
-    (with the seconds spent in the RHS and the Jacobian, t_wall_daeF and t_wall_jacF), and ""
-    or, when CVODES fails, why (the samples before the failure kept)."""
+                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, tuple]:
+    """The states at the chunk's samples, the solver's counters (with the seconds spent in the
+    RHS and the Jacobian, t_wall_daeF and t_wall_jacF), and () or, when CVODES fails, its flag's
+    name, the time it failed at and the last sample's [s] (the samples before it kept); solver.py
+    says it in words."""
     model, native = compiled.native, driver()
     x0, p = (np.ascontiguousarray(a, dtype=float) for a in (x0, p))
     out, stats, seconds = np.empty((samples, len(x0))), np.zeros(7, np.int64), np.zeros(2)
@@ -117,7 +127,7 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
     counted |= {"direct_chunks": 1, "t_wall_daeF": float(seconds[0]),
                 "t_wall_jacF": float(seconds[1])}
     if flag.value == 0:
-        return out, counted, ""
+        return out, counted, ()
     t0 = float(p[LAYOUT.slices()["t0"]][0])
     name = FLAGS.get(flag.value, f"CVODES flag {flag.value}")
     return out[:reached], counted, (name, t0 + t_fail.value, t0 + dt * reached)

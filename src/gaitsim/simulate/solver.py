@@ -25,9 +25,8 @@ from gaitsim.simulate.settings import IntegratorSettings
 LINEAR_SOLVER = "lapacklu"
 COUNTED = ("n_call_", "t_")  # CasADi's own counters and timings: they add up over a buffer's
 # evaluations (CVODES's counters, nsteps and the like, start again at each)
-STAT_KEYS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
-             "n_call_jacF", "direct_chunks")  # the last: chunks integrated directly (direct.py),
-# so that a run's summary says which way it went
+STAT_KEYS = (*direct.COUNTERS, "direct_chunks")  # the last: chunks integrated directly, so
+# that a run's summary says which way it went
 
 
 def _integrator(compiled: CompiledModel, samples: int, dt: float, settings: IntegratorSettings):
