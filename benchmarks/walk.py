@@ -4,9 +4,9 @@ the tolerance's convergence.
 Prints, in one process:
 - gaitsim's real-time factor with results at 1 kHz (best of --repeat, the spread of the runs
   beside it), its cost per step, and where its time goes:
-  the right-hand side, the Newton Jacobian (both timed inside CVODES), CVODES with its Newton
-  solves (the rest of the integrator calls), the output path (the outputs function over the
-  samples, and making the results), and Python around them; with the engine it used (CVODES
+  the right-hand side, the Newton Jacobian and the outputs at the samples (all timed inside
+  the integrator calls), CVODES with its Newton solves (the rest of those calls), and Python
+  around them with making the results; with the engine it used (CVODES
   directly where the machine has SUNDIALS, simulate/direct.py), and the same walk through
   CasADi's interface as the baseline, with the ratio of the two;
 - MuJoCo's real-time factor for the same body (the MJCF export with contact) and duration: its
@@ -33,41 +33,35 @@ import numpy as np
 import gaitsim
 from gaitsim.body.skeleton import COORDINATES, N_Q
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
-from gaitsim.dynamics.build import CompiledModel
 from gaitsim.export.mujoco import mjcf_text
 from gaitsim.simulate import direct
 from gaitsim.simulate import run as run_module
 
 
 class Timed:
-    """Wall time of the integrator calls with CasADi's own RHS and Jacobian times inside them,
-    and of the outputs function, gathered while a walk runs."""
+    """Wall time of the integrator calls with the RHS, Jacobian and outputs times inside them
+    (solver.TIMES), gathered while a walk runs."""
 
     def __init__(self):
         self.integrator = self.rhs = self.jacobian = self.outputs = 0.0
-        self._integrate, self._outputs = run_module.integrate_chunk, CompiledModel.evaluate_outputs
+        self._integrate = run_module.integrate_chunk
 
     def __enter__(self):
         def integrate(compiled, x0, p, samples, dt, settings):
             start = time.perf_counter()
             out = self._integrate(compiled, x0, p, samples, dt, settings)
             self.integrator += time.perf_counter() - start
-            stats = out[1]  # with solver.TIMES, whichever way the chunk went
+            stats = out[2]  # with solver.TIMES, whichever way the chunk went
             self.rhs += stats["t_wall_daeF"]
             self.jacobian += stats["t_wall_jacF"]
+            self.outputs += stats["t_wall_outputs"]
             return out
 
-        def outputs(compiled, t, x, p):
-            start = time.perf_counter()
-            out = self._outputs(compiled, t, x, p)
-            self.outputs += time.perf_counter() - start
-            return out
-
-        run_module.integrate_chunk, CompiledModel.evaluate_outputs = integrate, outputs
+        run_module.integrate_chunk = integrate
         return self
 
     def __exit__(self, *exc):
-        run_module.integrate_chunk, CompiledModel.evaluate_outputs = self._integrate, self._outputs
+        run_module.integrate_chunk = self._integrate
 
 
 def gaitsim_walk(walk, duration, settings, repeat):
@@ -85,9 +79,10 @@ def gaitsim_walk(walk, duration, settings, repeat):
             best = (wall, result, timed)
     wall, result, timed = best
     parts = {"rhs": timed.rhs, "jacobian": timed.jacobian,
-             "cvodes_and_linear_solves": timed.integrator - timed.rhs - timed.jacobian,
+             "cvodes_and_linear_solves": (timed.integrator - timed.rhs - timed.jacobian
+                                          - timed.outputs),
              "outputs": timed.outputs,
-             "python_and_results": wall - timed.integrator - timed.outputs}
+             "python_and_results": wall - timed.integrator}
     return wall, result, parts, walls
 
 

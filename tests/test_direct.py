@@ -73,14 +73,29 @@ def test_without_sundials_a_walk_goes_through_casadi(monkeypatch):
     assert np.array_equal(asked.q, base.q) and asked.solver_stats == base.solver_stats
 
 
-def test_each_chunk_reports_the_time_in_the_rhs_and_the_jacobian(compiled):
-    """Both paths give the seconds spent in the RHS and the Jacobian (benchmarks/walk.py)."""
+def test_each_chunk_reports_the_time_in_the_rhs_the_jacobian_and_the_outputs(compiled):
+    """Both paths give the seconds spent in the RHS, the Jacobian and the outputs
+    (benchmarks/walk.py)."""
     x0, params, pattern = _drop(compiled)
     p = pack_parameters(params, pattern, 0.0)
     for flag in (True, False):
-        _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
-                                            IntegratorSettings(direct=flag))
+        _, _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
+                                               IntegratorSettings(direct=flag))
         assert not failure and all(stats[k] > 0 for k in TIMES)
+
+
+@needs_sundials
+def test_the_drivers_outputs_are_the_output_function_at_its_samples():
+    """The outputs the driver evaluates at each sample are, to the bit, those of the output
+    function through CasADi at the same times (from the chunk's start in p) and states."""
+    walk = gaitsim.Walk()
+    p = pack_parameters(walk.params, walk.pattern, 0.25)
+    x, out, _, failure = integrate_chunk(walk.compiled, np.array(walk.x0, dtype=float), p, 30,
+                                         1e-3, IntegratorSettings())
+    again = walk.compiled.evaluate_outputs(1e-3 * np.arange(1, 31), x, p)
+    assert not failure and out.keys() == again.keys()
+    assert all(np.array_equal(out[k], again[k]) for k in out)
+    assert np.ptp(out["target"][:, 6]) > 0  # the times differ from sample to sample
 
 
 def test_a_driver_that_does_not_build_leaves_the_walks_to_casadi(monkeypatch, tmp_path,
@@ -106,8 +121,8 @@ def test_a_start_that_is_not_finite_fails_at_once_on_either_path(through):
     walk = gaitsim.Walk()
     x0 = np.array(walk.x0, dtype=float)
     x0[3] = np.nan
-    x, _, failure = integrate_chunk(walk.compiled, x0, pack_parameters(walk.params, walk.pattern,
+    x, out, _, failure = integrate_chunk(walk.compiled, x0, pack_parameters(walk.params, walk.pattern,
                                                                         0.0), 50, 1e-3,
                                     IntegratorSettings(direct=through))
-    assert len(x) == 0
+    assert len(x) == 0 and all(len(v) == 0 for v in out.values())
     assert "CV_FIRST_RHSFUNC_ERR: the right-hand side is not finite at the start" in failure

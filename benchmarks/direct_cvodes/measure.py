@@ -62,7 +62,8 @@ def direct_chunk(driver: ctypes.CDLL):
             ctypes.byref(flag), ctypes.byref(t_fail))
         counted = dict(zip(COUNTERS, (int(v) for v in stats)))
         failure = "" if flag.value == 0 else f"CVODES flag {flag.value} at t = {t_fail.value}"
-        return out[:got], {k: counted.get(k, 0) for k in STAT_KEYS}, failure
+        outputs = compiled.evaluate_outputs(dt * np.arange(1, got + 1), out[:got], p)
+        return out[:got], outputs, {k: counted.get(k, 0) for k in STAT_KEYS}, failure
 
     return integrate
 

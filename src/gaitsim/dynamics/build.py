@@ -100,18 +100,22 @@ class CompiledModel:
         x = np.vstack([x, np.repeat(x[-1:], pad, axis=0)])
         _, evaluate, (t_in, x_in, p_in, result) = self._outputs_buffer
         p_in[:] = p
-        batches = []
+        batches = [np.empty((0, self.outputs.nnz_out(0)))]
         for i in range(0, n + pad, OUTPUT_BATCH):  # CasADi's column-major: sample after sample
             t_in[:] = t[i:i + OUTPUT_BATCH]
             x_in[:] = x[i:i + OUTPUT_BATCH].ravel()
             evaluate()
             batches.append(result.reshape(OUTPUT_BATCH, -1).copy())
-        stacked = np.vstack(batches)[:n]
+        return self.split_outputs(np.vstack(batches)[:n])
+
+    def split_outputs(self, stacked: np.ndarray) -> dict:
+        """The output function's stacked values (n samples, its rows) by name, samples first."""
         out, start = {}, 0
         for name, shape in self.model.outputs:
             size = int(np.prod(shape))
             block = stacked[:, start:start + size]
-            out[name] = block.reshape((n, *shape[::-1]))  # a 3 x 10 output: (n, 10 points, 3)
+            out[name] = block.reshape((len(stacked), *shape[::-1]))  # a 3 x 10 output: (n,
+            # 10 points, 3)
             start += size
         return out
 

@@ -16,7 +16,11 @@
 #include <time.h>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_dense.h>
+
+/* LAPACK's LU, about twice as fast as SUNDIALS's dense one on the 21 x 21 Schur matrix */
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *piv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a,
+                    const int *lda, const int *piv, double *b, const int *ldb, int *info);
 
 typedef long long int cint; /* casadi_int */
 typedef int (*cfun)(const double **arg, double **res, cint *iw, double *w, int mem);
@@ -34,7 +38,7 @@ typedef struct {
   int n_arg, n_res;
   double *jx;             /* jac_ode_x's nonzeros */
   const cint *jsp;        /* its sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
-  double t_rhs, t_jac;    /* seconds spent in each */
+  double t_rhs, t_jac, t_out; /* seconds spent in each and in the outputs */
   long n_rhs, n_jac;
 } Model;
 
@@ -153,7 +157,7 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
 
 /* The Schur-complement linear solver (above), on a Block A = [[d I, u I], [A21, A22]]:
    S = A22 - (u / d) A21, S x2 = b2 - A21 b1 / d, x1 = (b1 - u x2) / d. */
-typedef struct { sunindextype h; sunrealtype **s; sunindextype *piv; sunrealtype *r; } Schur;
+typedef struct { int h; sunrealtype *s; int *piv; sunrealtype *r; } Schur; /* s: column-major */
 
 static SUNLinearSolver_Type schur_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
 static SUNLinearSolver_ID schur_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
@@ -161,18 +165,19 @@ static SUNLinearSolver_ID schur_id(SUNLinearSolver S) { (void)S; return SUNLINEA
 static int schur_setup(SUNLinearSolver LS, SUNMatrix A) {
   Schur *c = (Schur *)LS->content;
   Block *a = BLOCK(A);
-  sunindextype h = c->h, i, j;
+  int h = c->h, i, j, info;
   sunrealtype r = a->u / a->d;
   for (j = 0; j < h; j++)
-    for (i = 0; i < h; i++) c->s[j][i] = a->low[(h + j) * h + i] - r * a->low[j * h + i];
-  return SUNDlsMat_denseGETRF(c->s, h, h, c->piv) ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+    for (i = 0; i < h; i++) c->s[j * h + i] = a->low[(h + j) * h + i] - r * a->low[j * h + i];
+  dgetrf_(&h, &h, c->s, &h, c->piv, &info);
+  return info ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 
 static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b,
                        sunrealtype tol) {
   Schur *c = (Schur *)LS->content;
   Block *a = BLOCK(A);
-  sunindextype h = c->h, i, j;
+  int h = c->h, i, j, one = 1, info;
   sunrealtype *xs = N_VGetArrayPointer(x), *bs = N_VGetArrayPointer(b);
   (void)tol;
   for (i = 0; i < h; i++) c->r[i] = bs[h + i];
@@ -181,14 +186,14 @@ static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b,
     const sunrealtype *col = a->low + j * h;
     for (i = 0; i < h; i++) c->r[i] -= col[i] * bj;
   }
-  SUNDlsMat_denseGETRS(c->s, h, c->piv, c->r);
+  dgetrs_("N", &h, &one, c->s, &h, c->piv, c->r, &h, &info);
   for (i = 0; i < h; i++) { xs[h + i] = c->r[i]; xs[i] = (bs[i] - a->u * c->r[i]) / a->d; }
   return SUNLS_SUCCESS;
 }
 
 static int schur_free(SUNLinearSolver LS) {
   Schur *c = (Schur *)LS->content;
-  if (c) { SUNDlsMat_destroyMat(c->s); free(c->piv); free(c->r); free(c); }
+  if (c) { free(c->s); free(c->piv); free(c->r); free(c); }
   LS->content = NULL;
   SUNLinSolFreeEmpty(LS);
   return 0;
@@ -197,9 +202,9 @@ static int schur_free(SUNLinearSolver LS) {
 static SUNLinearSolver schur_solver(sunindextype n, SUNContext ctx) {
   SUNLinearSolver LS = SUNLinSolNewEmpty(ctx);
   Schur *c = (Schur *)malloc(sizeof *c);
-  c->h = n / 2;
-  c->s = SUNDlsMat_newDenseMat(c->h, c->h);
-  c->piv = (sunindextype *)malloc(c->h * sizeof(sunindextype));
+  c->h = (int)(n / 2);
+  c->s = (sunrealtype *)malloc((size_t)c->h * c->h * sizeof(sunrealtype));
+  c->piv = (int *)malloc(c->h * sizeof(int));
   c->r = (sunrealtype *)malloc(c->h * sizeof(sunrealtype));
   LS->content = c;
   LS->ops->gettype = schur_type; LS->ops->getid = schur_id;
@@ -214,30 +219,52 @@ static void silent(int code, const char *module, const char *function, char *msg
 #endif
 
 static cint largest(cint a, cint b) { return a > b ? a : b; }
+static cint most(const cint v[3]) { return largest(largest(v[0], v[1]), v[2]); }
+
+#define OUTPUTS_FAILED -100 /* not a CVODES flag: the output function failed */
+
+/* The outputs at sample k (time t, state y) into y_out's k-th row, where there are outputs. */
+static int sample(Model *m, cfun outputs, double t, const double *y, double *y_out) {
+  double start = now();
+  int flag;
+  if (!outputs) return 0;
+  clear(m);
+  m->arg[0] = &t; m->arg[1] = y; m->arg[2] = m->p;
+  m->res[0] = y_out;
+  flag = outputs(m->arg, m->res, m->iw, m->w, 0);
+  m->t_out += now() - start;
+  return flag;
+}
 
 /* Integrate n_out samples dt apart from x0 at t = 0 (the chunk's start is in p).  out: n_out x
-   n states; stats: steps, RHS evaluations, linear-solver setups, error-test failures, Newton
-   iterations, Newton failures, Jacobians; seconds: in the RHS, in the Jacobian.  Returns the
-   samples reached; *flag is the last CVode flag (0: all reached), *t_fail where it failed. */
+   n states; y_out: n_out x n_y outputs (outputs(t, x, p), the model's output function), or
+   none where outputs is NULL; stats: steps, RHS evaluations, linear-solver setups, error-test
+   failures, Newton iterations, Newton failures, Jacobians; seconds: in the RHS, in the
+   Jacobian, in the outputs.  Returns the samples reached; *flag is the last CVode flag (0: all reached),
+   *t_fail where it failed. */
 int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
-                 int jac_out, int n, const double *x0, const double *p, int n_out, double dt,
-                 double rtol, double atol, double max_step, long max_steps, long jac_every,
-                 double *out, long *stats, double *seconds, int *flag, double *t_fail) {
+                 int jac_out, cfun outputs, cwork outputs_work, int n_y, int n,
+                 const double *x0, const double *p, int n_out, double dt, double rtol,
+                 double atol, double max_step, long max_steps, long jac_every, double *out,
+                 double *y_out, long *stats, double *seconds, int *flag, double *t_fail) {
   Model m;
-  cint a1, r1, i1, w1, a2, r2, i2, w2;
+  cint a[3], r[3], iw[3], w[3];
   long v;
   int k, reached = 0;
   sunrealtype t = 0.0;
   SUNContext ctx;
   memset(&m, 0, sizeof m);
-  dae_work(&a1, &r1, &i1, &w1);
-  jac_work(&a2, &r2, &i2, &w2);
+  memset(a, 0, sizeof a); memset(r, 0, sizeof r); memset(iw, 0, sizeof iw);
+  memset(w, 0, sizeof w);
+  dae_work(&a[0], &r[0], &iw[0], &w[0]);
+  jac_work(&a[1], &r[1], &iw[1], &w[1]);
+  if (outputs) outputs_work(&a[2], &r[2], &iw[2], &w[2]);
   m.dae = dae; m.jac = jacf; m.jac_out = jac_out; m.p = p;
-  m.n_arg = (int)largest(a1, a2); m.n_res = (int)largest(r1, r2);
+  m.n_arg = (int)most(a); m.n_res = (int)most(r);
   m.arg = (const double **)calloc(m.n_arg, sizeof(double *));
   m.res = (double **)calloc(m.n_res, sizeof(double *));
-  m.iw = (cint *)calloc(largest(largest(i1, i2), 1), sizeof(cint));
-  m.w = (double *)calloc(largest(largest(w1, w2), 1), sizeof(double));
+  m.iw = (cint *)calloc(largest(most(iw), 1), sizeof(cint));
+  m.w = (double *)calloc(largest(most(w), 1), sizeof(double));
   m.jsp = jac_sp(jac_out);
   m.jx = (double *)calloc(largest(m.jsp[2 + m.jsp[1]], 1), sizeof(double));
 #if SUNDIALS_VERSION_MAJOR >= 7
@@ -264,9 +291,13 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetJacEvalFrequency(mem, jac_every);
   *flag = 0;
   for (k = 0; k < n_out; k++) {
-    int f = CVode(mem, dt * (k + 1), y, &t, CV_NORMAL);
+    double tk = dt * (k + 1);
+    int f = CVode(mem, tk, y, &t, CV_NORMAL);
     if (f < 0) { *flag = f; *t_fail = t; break; }
     memcpy(out + (size_t)k * n, N_VGetArrayPointer(y), n * sizeof(double));
+    if (sample(&m, outputs, tk, N_VGetArrayPointer(y), y_out + (size_t)k * n_y)) {
+      *flag = OUTPUTS_FAILED; *t_fail = t; break;
+    }
     reached++;
   }
   CVodeGetNumSteps(mem, &v); stats[0] = v;
@@ -276,7 +307,7 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeGetNumNonlinSolvIters(mem, &v); stats[4] = v;
   CVodeGetNumNonlinSolvConvFails(mem, &v); stats[5] = v;
   stats[6] = m.n_jac;
-  seconds[0] = m.t_rhs; seconds[1] = m.t_jac;
+  seconds[0] = m.t_rhs; seconds[1] = m.t_jac; seconds[2] = m.t_out;
   CVodeFree(&mem); SUNLinSolFree(LS); SUNMatDestroy(A); N_VDestroy(y); SUNContext_Free(&ctx);
   free(m.arg); free(m.res); free(m.iw); free(m.w); free(m.jx);
   return reached;

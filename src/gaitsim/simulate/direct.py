@@ -1,10 +1,11 @@
 """SUNDIALS CVODES called directly on the compiled model (cvodes_driver.c), where the machine
-has SUNDIALS's headers and libraries (Debian: apt-get install libsundials-dev).
+has SUNDIALS's headers and libraries and LAPACK (Debian: apt-get install libsundials-dev
+liblapack-dev).
 
 CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
-most JACOBIAN_EVERY steps) and solves the Newton system by its n_q square Schur complement.
-The BDF method, tolerances, step bound and output times are CasADi's, and so is the accuracy,
+most JACOBIAN_EVERY steps), solves the Newton system by its n_q square Schur complement (with
+LAPACK's LU) and evaluates the outputs at each sample.  The BDF method, tolerances, step bound and output times are CasADi's, and so is the accuracy,
 which the error test keeps; the walk takes about three quarters of the time (docs/model.md).
 The driver is compiled once per machine into the compiled models' cache; without SUNDIALS, or
 where it does not build, chunks go through CasADi (solver.py).
@@ -27,8 +28,8 @@ from gaitsim.dynamics.cache import built_into, cache_folder, cached, private_cop
 from gaitsim.simulate.settings import IntegratorSettings
 
 SOURCE = Path(__file__).with_name("cvodes_driver.c")
-LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial"),
-             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core"))  # SUNDIALS 6,
+LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-llapack"),
+             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core", "-llapack"))  # SUNDIALS 6,
 # then 7 (its core library apart)
 JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
 # fails Newton more often than it saves: docs/model.md)
@@ -37,7 +38,10 @@ COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails"
 FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
          -4: "CV_CONV_FAILURE", -5: "CV_LINIT_FAIL", -6: "CV_LSETUP_FAIL", -7: "CV_LSOLVE_FAIL",
          -8: "CV_RHSFUNC_FAIL", -9: "CV_FIRST_RHSFUNC_ERR", -10: "CV_REPTD_RHSFUNC_ERR",
-         -11: "CV_UNREC_RHSFUNC_ERR"}  # cvodes.h
+         -11: "CV_UNREC_RHSFUNC_ERR", -100: "OUTPUTS_FAILED"}  # cvodes.h; the last the
+# driver's own
+TIMES = ("t_wall_daeF", "t_wall_jacF", "t_wall_outputs")  # seconds in the RHS, the Jacobian
+# (CasADi's names) and the outputs, per chunk
 DOUBLES = ctypes.POINTER(ctypes.c_double)
 
 
@@ -104,30 +108,33 @@ def available(compiled: CompiledModel) -> bool:
 
 
 def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
-                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, tuple]:
-    """The states at the chunk's samples, the solver's counters (with the seconds spent in the
-    RHS and the Jacobian, t_wall_daeF and t_wall_jacF), and () or, when CVODES fails, its flag's
-    name, the time it failed at and the last sample's [s] (the samples before it kept); solver.py
-    says it in words."""
+                    dt: float, settings: IntegratorSettings
+                    ) -> tuple[np.ndarray, np.ndarray, dict, tuple]:
+    """The states and the stacked outputs (the model's output function, evaluated by the driver
+    at each sample) at the chunk's samples, the solver's counters (with the seconds spent in the
+    RHS, the Jacobian and the outputs: solver.TIMES), and () or, when CVODES fails, its flag's
+    name, the time it failed at and the last sample's [s] (the samples before it kept);
+    solver.py says it in words."""
     model, native = compiled.native, driver()
     x0, p = (np.ascontiguousarray(a, dtype=float) for a in (x0, p))
-    out, stats, seconds = np.empty((samples, len(x0))), np.zeros(7, np.int64), np.zeros(2)
+    n_y = compiled.outputs.nnz_out(0)
+    out, y = np.empty((samples, len(x0))), np.empty((samples, n_y))
+    stats, seconds = np.zeros(7, np.int64), np.zeros(3)
     flag, t_fail = ctypes.c_int(0), ctypes.c_double(0.0)
     per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
     reached = native.gs_integrate(
         model.dae, model.dae_work, model.jac_dae, model.jac_dae_work,
-        model.jac_dae_sparsity_out, compiled.jacobian().index_out("jac_ode_x"), len(x0),
-        x0.ctypes.data_as(DOUBLES), p.ctypes.data_as(DOUBLES), samples, ctypes.c_double(dt),
-        ctypes.c_double(settings.rtol), ctypes.c_double(settings.atol),
-        ctypes.c_double(settings.max_step), ctypes.c_long(per_sample),
-        ctypes.c_long(JACOBIAN_EVERY), out.ctypes.data_as(DOUBLES),
-        stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)), seconds.ctypes.data_as(DOUBLES),
-        ctypes.byref(flag), ctypes.byref(t_fail))
+        model.jac_dae_sparsity_out, compiled.jacobian().index_out("jac_ode_x"),
+        model.outputs, model.outputs_work, n_y, len(x0), x0.ctypes.data_as(DOUBLES),
+        p.ctypes.data_as(DOUBLES), samples, ctypes.c_double(dt), ctypes.c_double(settings.rtol),
+        ctypes.c_double(settings.atol), ctypes.c_double(settings.max_step),
+        ctypes.c_long(per_sample), ctypes.c_long(JACOBIAN_EVERY), out.ctypes.data_as(DOUBLES),
+        y.ctypes.data_as(DOUBLES), stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)),
+        seconds.ctypes.data_as(DOUBLES), ctypes.byref(flag), ctypes.byref(t_fail))
     counted = dict(zip(COUNTERS, (int(v) for v in stats)))
-    counted |= {"direct_chunks": 1, "t_wall_daeF": float(seconds[0]),
-                "t_wall_jacF": float(seconds[1])}
+    counted |= {"direct_chunks": 1} | dict(zip(TIMES, (float(v) for v in seconds)))
     if flag.value == 0:
-        return out, counted, ()
+        return out, y, counted, ()
     t0 = float(p[LAYOUT.slices()["t0"]][0])
     name = FLAGS.get(flag.value, f"CVODES flag {flag.value}")
-    return out[:reached], counted, (name, t0 + t_fail.value, t0 + dt * reached)
+    return out[:reached], y[:reached], counted, (name, t0 + t_fail.value, t0 + dt * reached)

@@ -75,7 +75,7 @@ class Run:
     def _integrate(self, n_samples: int, dt: float, bar, requested) -> Iterator[Result]:
         per_chunk = max(1, int(round(self.settings.chunk / dt)))
         slots = LAYOUT.slices()
-        p_chunk, p_out = self.p.copy(), self.p.copy()  # p_out: t0 = 0, for absolute times
+        p_chunk = self.p.copy()
         t0, x_end, done = self.t_start, self.x0, 0
         breaks = [round((b - self.t_start) / dt) for b in changes(self.pushes)]
         while done < n_samples and self.status == "complete":
@@ -85,9 +85,9 @@ class Run:
             start = time.perf_counter()
             take = min([per_chunk, n_samples - done] + [b - done for b in breaks if b > done])
             p_chunk[slots["t0"]] = t0
-            p_chunk[slots["push"]] = p_out[slots["push"]] = force_at(self.pushes, t0)
-            x, counted, failure = integrate_chunk(self.compiled, x_end, p_chunk, take, dt,
-                                                  self.settings)
+            p_chunk[slots["push"]] = force_at(self.pushes, t0)
+            x, out, counted, failure = integrate_chunk(self.compiled, x_end, p_chunk, take, dt,
+                                                       self.settings)
             self.solver_stats = {k: self.solver_stats[k] + counted[k] for k in STAT_KEYS}
             if failure:
                 self.status, self.message, take = "failed", failure, len(x)
@@ -95,7 +95,6 @@ class Run:
                     self.wall_seconds += time.perf_counter() - start
                     return
             t = t0 + dt * np.arange(1, take + 1)
-            out = self.compiled.evaluate_outputs(t, x, p_out)
             ended = self.stop(t, x, out) if self.stop else None
             if ended:  # a fall in a failed chunk's samples is the better explanation
                 keep, self.status, self.message = ended

@@ -13,6 +13,7 @@ import os
 import re
 import sys
 import tempfile
+import time
 from contextlib import contextmanager, redirect_stderr
 
 import casadi as ca
@@ -96,8 +97,9 @@ FLAGS = {
     "CV_REPTD_RHSFUNC_ERR": "the right-hand side failed repeatedly (NaN or infinity)",
     "CV_UNREC_RHSFUNC_ERR": "the right-hand side failed (NaN or infinity) and could not "
                             "recover",
+    "OUTPUTS_FAILED": "the output function failed",
 }
-TIMES = ("t_wall_daeF", "t_wall_jacF")  # seconds in the RHS and the Jacobian, per chunk
+TIMES = direct.TIMES
 
 
 @contextmanager
@@ -140,16 +142,20 @@ def _message(flags: list[str], where: str, kept: float) -> str:
 
 
 def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
-                    dt: float, settings: IntegratorSettings) -> tuple[np.ndarray, dict, str]:
-    """States at a chunk's samples (samples x n), the solver's counters (and TIMES), and "" or,
-    when CVODES fails, why: then the samples before the failure are kept."""
+                    dt: float, settings: IntegratorSettings
+                    ) -> tuple[np.ndarray, dict, dict, str]:
+    """States at a chunk's samples (samples x n), the outputs there by name
+    (CompiledModel.split_outputs), the solver's counters (and TIMES), and "" or, when CVODES
+    fails, why: then the samples before the failure are kept.  Times are from the chunk's start
+    (t0 in p), whichever path the chunk takes."""
     if settings.direct and direct.available(compiled):
-        x, stats, failure = direct.integrate_chunk(compiled, x0, p, samples, dt, settings)
-        if failure:
-            flag, at, kept = failure
-            return x, stats, _message([flag], f"t = {at:.6f} s", kept)
-        return x, stats, ""
-    return _through_casadi(compiled, x0, p, samples, dt, settings)
+        x, y, stats, failure = direct.integrate_chunk(compiled, x0, p, samples, dt, settings)
+        why = _message([failure[0]], f"t = {failure[1]:.6f} s", failure[2]) if failure else ""
+        return x, compiled.split_outputs(y), stats, why
+    x, stats, why = _through_casadi(compiled, x0, p, samples, dt, settings)
+    start = time.perf_counter()
+    outputs = compiled.evaluate_outputs(dt * np.arange(1, len(x) + 1), x, p)
+    return x, outputs, stats | {"t_wall_outputs": time.perf_counter() - start}, why
 
 
 def _through_casadi(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samples: int,
