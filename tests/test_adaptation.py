@@ -14,8 +14,8 @@ from gaitsim.cli import main
 from gaitsim.body.skeleton import index
 from gaitsim.common.errors import InputError
 from gaitsim.patterns.symmetry import half_stride_later
-from gaitsim.walking.adaptation import HEEL, SAGITTAL, TOUCH
-from gaitsim.walking.footprints import HALF, contact_heights, heights_along
+from gaitsim.walking.adaptation import HEEL, SAGITTAL, SLIP, TOUCH
+from gaitsim.walking.footprints import HALF, contact_forward, contact_heights, heights_along
 from gaitsim.walking.ground import measured_stance
 from gaitsim.walking.start import static_penetration
 
@@ -58,6 +58,29 @@ def test_feet_meet_the_ground_at_the_measured_events(trials, name):
         left = right[:-2] + "_l"
         assert np.allclose(pattern.coefficients[index(left)],
                            half_stride_later(pattern.coefficients[index(right)]), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["falisse", "uhlrich"])
+def test_the_adapted_stance_foot_does_not_slide(trials, name):
+    """The out-of-sample trials' measured motion slides the stance foot on our body; adapted,
+    the foot's points on the ground move at most SLIP through the stance, and a third as fast
+    or less, checked also on the foot's lowest point at five times the samples the adaptation
+    saw (away from the hand-over from one lowest point to the next)."""
+    measured, walk = _walk(trials, name, adapt=False), _walk(trials, name)
+    before, after = walk.pattern.provenance["adaptation"]["slip_rms_m_s"]
+    assert after <= SLIP < before / 3
+
+    def lowest_point_speed(pattern):
+        stance = measured_stance(pattern.provenance["events"], pattern.period)
+        t = np.linspace(0.1, stance - 0.1, 600) * pattern.period
+        x = heights_along(contact_forward(walk.model), pattern.value(t))[:, :HALF]
+        z = heights_along(contact_heights(walk.model), pattern.value(t))[:, :HALF]
+        lowest = z.argmin(axis=1)
+        same = lowest[1:] == lowest[:-1]
+        speed = np.diff(x[np.arange(len(t)), lowest])[same] / np.diff(t)[same]
+        return np.sqrt(np.mean(speed ** 2))
+    slid = lowest_point_speed(measured.pattern)
+    assert lowest_point_speed(walk.pattern) < min(2 * SLIP, slid / 2)
 
 
 def test_the_unadapted_heel_misses_the_strike(trials):

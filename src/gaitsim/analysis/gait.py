@@ -202,9 +202,12 @@ def format_adaptation(a: dict) -> str:
     moved = ", ".join(f"{name.rsplit('_', 1)[0].replace('_', ' ')} {a['max_deg'][name]:.1f}"
                       for name in a["max_deg"])
     heel, last = a["heel_at_strike_mm"], a["last_point_at_toe_off_mm"]
-    return (f"largest changes {moved} deg, trunk height {a['height_max_mm']:.1f} mm; at the "
-            f"measured heel strike the heel from {heel[0]:.1f} to {heel[1]:.1f} mm above the "
-            f"ground, at the measured toe-off the foot from {last[0]:.1f} to {last[1]:.1f} mm")
+    slip = a["slip_rms_m_s"]
+    return (f"largest changes {moved} deg, trunk height {a['height_max_mm']:.1f} mm, forward "
+            f"{a['forward_max_mm']:.1f} mm; at the measured heel strike the heel from "
+            f"{heel[0]:.1f} to {heel[1]:.1f} mm above the ground, at the measured toe-off the "
+            f"foot from {last[0]:.1f} to {last[1]:.1f} mm; the stance foot slides "
+            f"{slip[0]:.3f} m/s (RMS) before, {slip[1]:.3f} after")
 
 
 def format_ground(g: dict) -> str:

@@ -5,10 +5,11 @@ liblapack-dev).
 CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
 most JACOBIAN_EVERY steps), solves the Newton system by its n_q square Schur complement (with
-LAPACK's LU) and evaluates the outputs at each sample.  The BDF method, tolerances, step bound and output times are CasADi's, and so is the accuracy,
-which the error test keeps; the walk takes about three quarters of the time (docs/model.md).
-The driver is compiled once per machine into the compiled models' cache; without SUNDIALS, or
-where it does not build, chunks go through CasADi (solver.py).
+LAPACK's LU) and evaluates the outputs at each sample.  The BDF method, tolerances, step
+bound and output times are CasADi's, and so is the accuracy, which the error test keeps; the
+walk takes about three quarters of the time (docs/model.md).  The driver is compiled once per
+machine into the compiled models' cache; without SUNDIALS, or where it does not build, chunks
+go through CasADi (solver.py).
 """
 
 from __future__ import annotations
@@ -29,8 +30,8 @@ from gaitsim.simulate.settings import IntegratorSettings
 
 SOURCE = Path(__file__).with_name("cvodes_driver.c")
 LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-llapack"),
-             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core", "-llapack"))  # SUNDIALS 6,
-# then 7 (its core library apart)
+             ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core", "-llapack"))
+# SUNDIALS 6, then 7 (its core library apart)
 JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
 # fails Newton more often than it saves: docs/model.md)
 COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",

@@ -16,7 +16,7 @@ from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import half_stride_later
 from gaitsim.walking.adaptation import adapted
 from gaitsim.walking.balance import balance_sway
-from gaitsim.walking.footprints import contact_heights, feet_down, heights_along
+from gaitsim.walking.footprints import contact_forward, contact_heights, feet_down, heights_along
 from gaitsim.walking.ground import ground_report, measured_stance
 from gaitsim.walking.stance import ground_stance
 from gaitsim.walking.start import TZ, static_penetration
@@ -61,7 +61,8 @@ def fit_to_subject(pattern: GaitPattern, model: Model, k: float, samples: int = 
         if stance is None:
             raise InputError("has no gait events (a heel strike and the toe-off after it) "
                              "to adapt the motion to", where="pattern provenance.events")
-        placed, moved = adapted(placed, heights, static_penetration(model, k), stance)
+        placed, moved = adapted(placed, heights, contact_forward(model),
+                                static_penetration(model, k), stance)
         provenance["adaptation"] = asdict(moved)
     if model.subject.foot_model == "toes":
         placed, report = ground_stance(placed, heights, model.subject.segment_mass * GRAVITY,

@@ -34,6 +34,13 @@ def contact_heights(model: Model) -> ca.Function:
     return model.pose_function("heights", heights)
 
 
+def contact_forward(model: Model) -> ca.Function:
+    """A function of a pattern's pose q (21) -> the contact points' forward positions x (10,)
+    [m]; map it for many poses."""
+    return model.pose_function("forward", lambda q: ca.vertcat(
+        *[m.to_mx()[0] for m in model.biorbd.markers(q)[:N_POINTS]]))
+
+
 def heights_along(heights: ca.Function, q: np.ndarray) -> np.ndarray:
     """Heights (n, 10) for poses q (n, 21), in one mapped call."""
     return np.array(heights.map(len(q))(q.T)).T
