@@ -36,7 +36,6 @@ from gaitsim.control.tuned import read_gains
 from gaitsim.reports.inverse import inverse_dynamics
 from gaitsim.reports.validation import NothingToCompare, validate_folder
 from gaitsim.results.folder import ResultsFolder
-from gaitsim.studies.tuning import pattern_body
 from gaitsim.walk import FIGURES
 from gaitsim.walking.gains import walk_parameters
 
@@ -64,7 +63,9 @@ class Trial:
         settings = json.loads(gains.read_text())["method"]["settings"]
         nominal = settings.get("pattern", "")
         patterns = [nominal] * bool(nominal) + settings.get("patterns", [])
-        fitted = [_fitted_to(pattern_body(p)[0], self.motion) for p in patterns]
+        files = [p.partition("@")[0].strip() for p in patterns]  # a shipped file's items say
+        # more after the body; only the file counts here
+        fitted = [_fitted_to(f, self.motion) for f in files]
         walked = (default and not nominal) or True in fitted
         used = [f"its pattern: {gains.name}'s tune"] if walked else []
         if None in fitted:
