@@ -111,11 +111,9 @@ class CompiledModel:
     def split_outputs(self, stacked: np.ndarray) -> dict:
         """The output function's stacked values (n samples, its rows) by name, samples first."""
         out, start = {}, 0
-        for name, shape in self.model.outputs:
+        for name, shape in self.model.outputs:  # a 3 x 10 output becomes (n, 10 points, 3)
             size = int(np.prod(shape))
-            block = stacked[:, start:start + size]
-            out[name] = block.reshape((len(stacked), *shape[::-1]))  # a 3 x 10 output: (n,
-            # 10 points, 3)
+            out[name] = stacked[:, start:start + size].reshape((len(stacked), *shape[::-1]))
             start += size
         return out
 

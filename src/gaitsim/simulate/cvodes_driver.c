@@ -9,7 +9,8 @@
      are stored so (Block below): the two scalars of the upper blocks and the lower half;
    - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
      steps, where CasADi evaluates it at every linear-solver setup.
-   Written for SUNDIALS 6 and 7. */
+   The outputs (the model's output function) are evaluated here at each sample, as CasADi's
+   path evaluates them after the chunk.  Written for SUNDIALS 6 and 7. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,8 +241,8 @@ static int sample(Model *m, cfun outputs, double t, const double *y, double *y_o
    n states; y_out: n_out x n_y outputs (outputs(t, x, p), the model's output function), or
    none where outputs is NULL; stats: steps, RHS evaluations, linear-solver setups, error-test
    failures, Newton iterations, Newton failures, Jacobians; seconds: in the RHS, in the
-   Jacobian, in the outputs.  Returns the samples reached; *flag is the last CVode flag (0: all reached),
-   *t_fail where it failed. */
+   Jacobian, in the outputs.  Returns the samples reached; *flag is the last CVode flag (0: all
+   reached), *t_fail where it failed. */
 int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
                  int jac_out, cfun outputs, cwork outputs_work, int n_y, int n,
                  const double *x0, const double *p, int n_out, double dt, double rtol,
