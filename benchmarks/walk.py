@@ -3,7 +3,8 @@ the tolerance's convergence.
 
 Prints, in one process:
 - gaitsim's real-time factor with results at 1 kHz (best of --repeat, the spread of the runs
-  beside it), its cost per step, and where its time goes:
+  beside it; the engines' runs alternate, one of each in turn, so that the machine's slower
+  and faster minutes fall on all of them alike), its cost per step, and where its time goes:
   the right-hand side, the Newton Jacobian and the outputs at the samples (all timed inside
   the integrator calls), CVODES with its Newton solves (the rest of those calls), and Python
   around them with making the results; with the engine it used (CVODES
@@ -13,7 +14,7 @@ Prints, in one process:
   own integrator (1 ms, implicitfast) with PD position actuators of the same gains following
   the same gait pattern, qpos, qvel and the actuators' and constraints' forces copied every
   step, best of --repeat with the spread, and its cost per step; and the ratio of the two bests
-  (the target: gaitsim at least MuJoCo's);
+  and of the two medians (the target: gaitsim at least MuJoCo's);
 - how much the vertical GRF changes when the tolerances are ten times tighter (largest
   difference over the walk, % of the peak): the tolerance must keep it under 1 %.
 
@@ -64,30 +65,38 @@ class Timed:
         run_module.integrate_chunk = self._integrate
 
 
-def gaitsim_walk(walk, duration, settings, repeat):
-    """The best of ``repeat`` walks (results at 1 kHz, in memory), its time's breakdown, and
-    every run's wall time."""
-    walk.run(0.1, settings)  # warm up: the integrator is built once per grid
-    best, walls = None, []
-    for _ in range(repeat):
-        with Timed() as timed:
-            start = time.perf_counter()
-            result = walk.run(duration, settings)
-            wall = time.perf_counter() - start
-        walls.append(wall)
-        if best is None or wall < best[0]:
-            best = (wall, result, timed)
-    wall, result, timed = best
+def gaitsim_run(walk, duration, settings):
+    """One walk (results at 1 kHz, in memory): its wall time, the result and the time's
+    breakdown."""
+    with Timed() as timed:
+        start = time.perf_counter()
+        result = walk.run(duration, settings)
+        wall = time.perf_counter() - start
     parts = {"rhs": timed.rhs, "jacobian": timed.jacobian,
              "cvodes_and_linear_solves": (timed.integrator - timed.rhs - timed.jacobian
                                           - timed.outputs),
              "outputs": timed.outputs,
              "python_and_results": wall - timed.integrator}
-    return wall, result, parts, walls
+    return wall, result, parts
 
 
-def mujoco_walk(walk, duration, repeat):
-    """The same body in MuJoCo following the same pattern: every run's wall time."""
+def interleaved(runs: dict, repeat: int) -> dict:
+    """Each engine's runs (name -> a function of no arguments whose first value is its wall
+    time), one of each in turn, ``repeat`` times: the machine's slower and faster minutes fall
+    on every engine alike.  Per engine: its best run's values and every run's wall time."""
+    best, walls = {}, {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, run in runs.items():
+            out = run()
+            walls[name].append(out[0])
+            if name not in best or out[0] < best[name][0]:
+                best[name] = out
+    return {name: (best[name], walls[name]) for name in runs}
+
+
+def mujoco_walk(walk, duration):
+    """The same body in MuJoCo following the same pattern: a function that runs it once and
+    gives its wall time, and the steps it takes."""
     subject, params, pattern = walk.subject, walk.params, walk.pattern
     kappa, nu = params.driving.kappa(), params.driving.nu()
     acts = "".join(f'<position joint="{c}" kp="{kp}" kv="{kv}"/>'
@@ -115,12 +124,12 @@ def mujoco_walk(walk, duration, repeat):
             forces[0][i], forces[1][i] = data.actuator_force, data.qfrc_constraint
         return qpos
 
-    walls = []
-    for _ in range(repeat):
+    def timed():
         start = time.perf_counter()
         run()
-        walls.append(time.perf_counter() - start)
-    return walls, steps
+        return (time.perf_counter() - start,)
+
+    return timed, steps
 
 
 def spread(walls: list[float]) -> dict:
@@ -149,15 +158,19 @@ def main():
     args = ap.parse_args()
     walk = gaitsim.Walk(foot=args.foot)
     settings = gaitsim.IntegratorSettings()
-    wall, result, parts, walls = gaitsim_walk(walk, args.duration, settings, args.repeat)
-    engine = "CVODES directly" if direct.available(walk.compiled) else "CasADi"
     base_settings = gaitsim.IntegratorSettings(direct=False)
-    base_wall, base, base_parts, base_walls = gaitsim_walk(walk, args.duration, base_settings,
-                                                           args.repeat)
+    for warm_up in (settings, base_settings):  # each integrator is built once per grid
+        walk.run(0.1, warm_up)
+    mujoco_run, mj_steps = mujoco_walk(walk, args.duration)
+    runs = interleaved({"gaitsim": lambda: gaitsim_run(walk, args.duration, settings),
+                        "casadi": lambda: gaitsim_run(walk, args.duration, base_settings),
+                        "mujoco": mujoco_run}, args.repeat)
+    (wall, result, parts), walls = runs["gaitsim"]
+    (base_wall, base, base_parts), base_walls = runs["casadi"]
+    (mj_wall,), mj_walls = runs["mujoco"]
+    engine = "CVODES directly" if direct.available(walk.compiled) else "CasADi"
     simulated = float(result.t[-1] - result.t[0])
     stats = result.solver_stats
-    mj_walls, mj_steps = mujoco_walk(walk, args.duration, args.repeat)
-    mj_wall = min(mj_walls)
     tighter, change = convergence(walk, args.duration, settings.rtol)
     figures = {
         "duration_s": simulated, "status": result.status, "foot": args.foot,
@@ -177,6 +190,8 @@ def main():
                    "us_per_step": 1e6 * mj_wall / mj_steps, "spread": spread(mj_walls),
                    "version": mujoco.__version__},
         "ratio_gaitsim_over_mujoco": (simulated / wall) / (args.duration / mj_wall),
+        "ratio_gaitsim_over_mujoco_medians": (simulated / float(np.median(walls)))
+        / (args.duration / float(np.median(mj_walls))),
         "grf_change_percent_of_peak": {"rtol": tighter, "value": change},
         "machine": {"processor": platform.processor() or platform.machine(),
                     "python": platform.python_version()},
@@ -197,7 +212,8 @@ def main():
     print(f"MuJoCo {m['version']} (1 ms, implicitfast): {args.duration:g} s in {mj_wall:.3f} s = "
           f"{m['real_time_factor']:.1f}x real time, {m['us_per_step']:.1f} us a step")
     print(f"  {_spread(m['spread'])}")
-    print(f"ratio gaitsim / MuJoCo: {figures['ratio_gaitsim_over_mujoco']:.2f}")
+    print(f"ratio gaitsim / MuJoCo: {figures['ratio_gaitsim_over_mujoco']:.2f} (of the medians "
+          f"{figures['ratio_gaitsim_over_mujoco_medians']:.2f})")
     print(f"GRF change, rtol {settings.rtol:g} -> {tighter:g}: {change:.4f} % of the peak")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as out:
