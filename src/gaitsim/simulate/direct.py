@@ -7,7 +7,7 @@ factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse th
 most JACOBIAN_EVERY steps), solves the Newton system by its n_q square Schur complement (with
 LAPACK's LU) and evaluates the outputs at each sample.  The BDF method, tolerances, step
 bound and output times are CasADi's, and so is the accuracy, which the error test keeps; the
-walk takes about three quarters of the time (docs/model.md).  The driver is compiled once per
+walk takes about two thirds of the time (docs/model.md).  The driver is compiled once per
 machine into the compiled models' cache; without SUNDIALS, or where it does not build, chunks
 go through CasADi (solver.py).
 """

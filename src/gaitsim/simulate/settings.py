@@ -23,7 +23,7 @@ class IntegratorSettings:
                            "in seconds instead of grinding on)")
 
     direct: bool = True  # CVODES called directly where the machine has SUNDIALS (direct.py:
-    # Jacobian reuse and a Schur-complement Newton solve, about three quarters of the time),
+    # Jacobian reuse and a Schur-complement Newton solve, about two thirds of the time),
     # else through CasADi; False: always through CasADi
 
     def __post_init__(self):
