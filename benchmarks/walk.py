@@ -7,9 +7,9 @@ Prints, in one process:
   and faster minutes fall on all of them alike), its cost per step, and where its time goes:
   the right-hand side, the Newton Jacobian and the outputs at the samples (all timed inside
   the integrator calls), CVODES with its Newton solves (the rest of those calls), and Python
-  around them with making the results; with the engine it used (CVODES
-  directly where the machine has SUNDIALS, simulate/direct.py), and the same walk through
-  CasADi's interface as the baseline, with the ratio of the two;
+  around them with making the results; with the engine it used (CVODES directly where the
+  machine has SUNDIALS, simulate/direct.py), and the same walk through CasADi's interface as
+  the baseline, with the ratio of the two;
 - MuJoCo's real-time factor for the same body (the MJCF export with contact) and duration: its
   own integrator (1 ms, implicitfast) with PD position actuators of the same gains following
   the same gait pattern, qpos, qvel and the actuators' and constraints' forces copied every
@@ -35,7 +35,6 @@ import gaitsim
 from gaitsim.body.skeleton import COORDINATES, N_Q
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.export.mujoco import mjcf_text
-from gaitsim.simulate import direct
 from gaitsim.simulate import run as run_module
 
 
@@ -168,7 +167,7 @@ def main():
     (wall, result, parts), walls = runs["gaitsim"]
     (base_wall, base, base_parts), base_walls = runs["casadi"]
     (mj_wall,), mj_walls = runs["mujoco"]
-    engine = "CVODES directly" if direct.available(walk.compiled) else "CasADi"
+    engine = "CVODES directly" if result.solver_stats["direct_chunks"] else "CasADi"
     simulated = float(result.t[-1] - result.t[0])
     stats = result.solver_stats
     tighter, change = convergence(walk, args.duration, settings.rtol)

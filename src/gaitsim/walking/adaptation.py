@@ -50,7 +50,7 @@ HEEL_OFF = 0.5     # share of the stance the heel stays down (foot flat, then he
 FOREFOOT_ON = 0.2  # share of the stance the forefoot takes to come down
 SLIP = 0.03        # m/s: how fast the stance foot's points on the ground may slide forward
 GRIP = 0.002       # m: the length scale of which points are on the ground (softmax of depth)
-TZ = CHANGED.index("lower_trunk_tz")
+TZ, TX = CHANGED.index("lower_trunk_tz"), CHANGED.index("lower_trunk_tx")
 HEEL = [CONTACT_POINTS.index(n) for n in ("heel_medial", "heel_lateral")]
 FOREFOOT = [CONTACT_POINTS.index(n) for n in ("first_metatarsal", "fifth_metatarsal", "toe")]
 FOOT = list(range(len(CONTACT_POINTS)))
@@ -99,9 +99,10 @@ def adapted(pattern: GaitPattern, heights: ca.Function, forward: ca.Function,
 
     t = np.linspace(0.0, period, SAMPLES, endpoint=False)
     share = t / period
-    z = heights.map(SAMPLES)(pose(t))[FOOT, :] + penetration  # above the static depth
+    body = (heights, forward, penetration)
+    z, x = _on_ground(pose(t), body)
     off = heights(pose(np.array([stance * period])))[FOOT] + penetration
-    inner = (share > EDGE) & (share < stance - EDGE)
+    inner = _interior(share, stance)
     problem = _Constraints()
     problem.add(_lowest(z[HEEL, 0]), penetration, penetration)  # touching: no force yet
     problem.add(_lowest(off), penetration, penetration)
@@ -113,7 +114,6 @@ def adapted(pattern: GaitPattern, heights: ca.Function, forward: ca.Function,
                 -ca.inf, TOUCH)
     swing = (share > stance + EDGE) & (share < 1.0 - EDGE)
     problem.add(_lowest(z[:, np.flatnonzero(swing)]), penetration + TOUCH, ca.inf)
-    x = forward.map(SAMPLES)(pose(t))[FOOT, :]
     problem.add(_slip(x, z, t[1] - t[0], np.flatnonzero(inner)), -SLIP, SLIP)
     scale = np.array([1.0] * len(SAGITTAL) + [1.0 / LEG] * 2)  # a trunk's shift as a leg's angle
     parseval = np.concatenate([[1.0], np.full(2 * n, 0.5)])  # the mean square over a stride
@@ -127,8 +127,7 @@ def adapted(pattern: GaitPattern, heights: ca.Function, forward: ca.Function,
         if CHANGED[i] in SAGITTAL:
             coefficients[index(left_of(CHANGED[i]))] += half_stride_later(added)
     result = GaitPattern(period, coefficients, pattern.provenance, pattern.residuals)
-    return result, _report(pattern, result, (heights, forward, penetration), stance, found,
-                           status)
+    return result, _report(pattern, result, body, stance, found, status)
 
 
 class _Constraints:
@@ -164,6 +163,20 @@ def _allowed(n: int) -> np.ndarray:
     return mask
 
 
+def _on_ground(q, body: tuple):
+    """The foot's points' heights above the static depth and forward positions, (5, SAMPLES)
+    each, at poses q (21, SAMPLES; symbols or numbers); body: heights, forward, static
+    penetration."""
+    heights, forward, penetration = body
+    return (heights.map(SAMPLES)(q)[FOOT, :] + penetration, forward.map(SAMPLES)(q)[FOOT, :])
+
+
+def _interior(share: np.ndarray, stance: float) -> np.ndarray:
+    """Where the stride's shares lie in the stance, EDGE after the strike and before the
+    toe-off."""
+    return (share > EDGE) & (share < stance - EDGE)
+
+
 def _slip(x: ca.SX, z: ca.SX, dt: float, samples: np.ndarray) -> ca.SX:
     """How fast the foot's points on the ground slide forward at each of the samples [m/s]
     (1, len(samples)): their central-difference speeds weighted by a softmax of their depth
@@ -197,13 +210,10 @@ def _basis(t: np.ndarray, period: float, n: int) -> np.ndarray:
 def _slip_rms(pattern: GaitPattern, body: tuple, stance: float) -> float:
     """The RMS of the stance foot's forward sliding (_slip) through the stance's interior [m/s];
     body: heights, forward, static penetration."""
-    heights, forward, penetration = body
     t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
-    share, q = t / pattern.period, pattern.value(t).T
-    z = np.array(heights.map(SAMPLES)(q))[FOOT, :] + penetration
-    x = np.array(forward.map(SAMPLES)(q))[FOOT, :]
-    inner = np.flatnonzero((share > EDGE) & (share < stance - EDGE))
-    return float(np.sqrt(np.mean(np.array(_slip(ca.DM(x), ca.DM(z), t[1] - t[0], inner)) ** 2)))
+    z, x = _on_ground(ca.DM(pattern.value(t).T), body)
+    inner = np.flatnonzero(_interior(t / pattern.period, stance))
+    return float(np.sqrt(np.mean(np.array(_slip(x, z, t[1] - t[0], inner)) ** 2)))
 
 
 def _report(before: GaitPattern, after: GaitPattern, body: tuple, stance: float,
@@ -226,7 +236,7 @@ def _report(before: GaitPattern, after: GaitPattern, body: tuple, stance: float,
         max_deg={name: float(np.abs(angles[:, i]).max()) for i, name in enumerate(SAGITTAL)},
         height_rms_mm=float(1000 * np.sqrt(np.mean(moved[:, TZ] ** 2))),
         height_max_mm=float(1000 * np.abs(moved[:, TZ]).max()),
-        forward_max_mm=float(1000 * np.abs(moved[:, CHANGED.index("lower_trunk_tx")]).max()),
+        forward_max_mm=float(1000 * np.abs(moved[:, TX]).max()),
         slip_rms_m_s=(_slip_rms(before, body, stance), _slip_rms(after, body, stance)),
         heel_at_strike_mm=(above(before, 0.0, HEEL), above(after, 0.0, HEEL)),
         last_point_at_toe_off_mm=(above(before, stance, FOOT), above(after, stance, FOOT)),
