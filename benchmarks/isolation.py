@@ -22,7 +22,7 @@ import json
 import numpy as np
 
 import gaitsim
-from validity import SUBJECTS
+from validity import SUBJECTS, fitted_body
 
 OUTSIDE = ((), ("y",), ("yaw",), ("y", "yaw"), ("x", "y", "yaw"))
 HELD = ("z", "pitch", "roll")
@@ -30,8 +30,7 @@ HELD = ("z", "pitch", "roll")
 
 def trial_walks(trial, duration: float) -> dict[str, float]:
     """How long a trial's adapted pattern walks with each set of OUTSIDE components [s]."""
-    fitted = gaitsim.fit_trial(trial.motion, trial.grf)
-    height = trial.height or fitted.pattern.provenance["stature"]["height_m"]
+    fitted, height = fitted_body(trial)
     walked = {}
     for outside in OUTSIDE:
         walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, adapt=True,
@@ -46,8 +45,7 @@ def held_walk(lateral: bool, duration: float) -> dict:
     lateral force's stride-periodic share."""
     walk = gaitsim.Walk(support=HELD + ("y",) * lateral)
     result = walk.run(duration)
-    targets = np.array([walk.pattern.value(t) for t in result.t])
-    yaw = np.degrees(result.q[:, 3] - targets[:, 3])
+    yaw = np.degrees(result.q[:, 3] - result.targets[:, 3])
     row = {"walked_s": float(result.t[-1] - result.t[0]),
            "yaw_error_rms_deg": float(np.sqrt(np.mean(yaw ** 2))),
            "yaw_error_max_deg": float(np.max(np.abs(yaw)))}

@@ -124,14 +124,20 @@ class Variant:
         return walk_parameters(read_gains(self.gains)[0], self.foot)
 
 
-def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
-    """One subject's figures, walked as ``variant`` says; its results folder and inverse
-    dynamics under out."""
+def fitted_body(trial: Trial):
+    """The trial's fitted pattern (fit_trial) and its height [m]: the trial's own, or its
+    legs' estimate."""
     fitted = gaitsim.fit_trial(trial.motion, trial.grf)
     stature = fitted.pattern.provenance["stature"]
     if trial.height is None and stature is None:
         raise SystemExit(f"{trial.name}: no complete stance to estimate its height from")
-    height = trial.height or stature["height_m"]
+    return fitted, trial.height or stature["height_m"]
+
+
+def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
+    """One subject's figures, walked as ``variant`` says; its results folder and inverse
+    dynamics under out."""
+    fitted, height = fitted_body(trial)
 
     def walk_with(feedforward=None):
         return gaitsim.Walk(pattern=fitted.pattern, params=variant.params(), height=height,

@@ -226,9 +226,10 @@ static cint most(const cint v[3]) { return largest(largest(v[0], v[1]), v[2]); }
 
 /* The outputs at sample k (time t, state y) into y_out's k-th row, where there are outputs. */
 static int sample(Model *m, cfun outputs, double t, const double *y, double *y_out) {
-  double start = now();
+  double start;
   int flag;
   if (!outputs) return 0;
+  start = now();
   clear(m);
   m->arg[0] = &t; m->arg[1] = y; m->arg[2] = m->p;
   m->res[0] = y_out;
@@ -249,14 +250,12 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
                  double atol, double max_step, long max_steps, long jac_every, double *out,
                  double *y_out, long *stats, double *seconds, int *flag, double *t_fail) {
   Model m;
-  cint a[3], r[3], iw[3], w[3];
+  cint a[3] = {0}, r[3] = {0}, iw[3] = {0}, w[3] = {0}; /* the outputs' stay 0 without them */
   long v;
   int k, reached = 0;
   sunrealtype t = 0.0;
   SUNContext ctx;
   memset(&m, 0, sizeof m);
-  memset(a, 0, sizeof a); memset(r, 0, sizeof r); memset(iw, 0, sizeof iw);
-  memset(w, 0, sizeof w);
   dae_work(&a[0], &r[0], &iw[0], &w[0]);
   jac_work(&a[1], &r[1], &iw[1], &w[1]);
   if (outputs) outputs_work(&a[2], &r[2], &iw[2], &w[2]);
