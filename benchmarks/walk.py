@@ -35,7 +35,7 @@ import gaitsim
 from gaitsim.body.skeleton import COORDINATES, N_Q
 from gaitsim.body.toes import DEFAULT_FOOT, FOOT_MODELS
 from gaitsim.export.mujoco import mjcf_text
-from gaitsim.simulate import run as run_module
+from gaitsim.simulate import direct, run as run_module
 
 
 class Timed:
@@ -43,7 +43,7 @@ class Timed:
     (solver.TIMES), gathered while a walk runs."""
 
     def __init__(self):
-        self.integrator = self.rhs = self.jacobian = self.outputs = 0.0
+        self.integrator = self.rhs = self.jacobian = self.outputs = self.overlapped = 0.0
         self._integrate = run_module.integrate_chunk
 
     def __enter__(self):
@@ -55,6 +55,7 @@ class Timed:
             self.rhs += stats["t_wall_daeF"]
             self.jacobian += stats["t_wall_jacF"]
             self.outputs += stats["t_wall_outputs"]
+            self.overlapped += stats.get(direct.THREAD_OUTPUTS, 0.0)
             return out
 
         run_module.integrate_chunk = integrate
@@ -75,7 +76,8 @@ def gaitsim_run(walk, duration, settings):
              "cvodes_and_linear_solves": (timed.integrator - timed.rhs - timed.jacobian
                                           - timed.outputs),
              "outputs": timed.outputs,
-             "python_and_results": wall - timed.integrator}
+             "python_and_results": wall - timed.integrator,
+             "outputs_on_a_second_thread": timed.overlapped}
     return wall, result, parts
 
 
@@ -201,7 +203,10 @@ def main():
           f"{g['steps']} steps, {g['rhs_evaluations']} RHS, {g['jacobians']} Jacobians, "
           f"{g['error_test_failures']} error-test failures, {g['us_per_step']:.1f} us a step")
     for name, seconds in parts.items():
-        print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
+        if name != "outputs_on_a_second_thread":
+            print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
+    print(f"  and beside them, the outputs on a second thread: "
+          f"{parts['outputs_on_a_second_thread']:.3f} s")
     print(f"  {_spread(g['spread'])}; engine: {engine}")
     c = figures["gaitsim_through_casadi"]
     print(f"baseline, through CasADi's CVODES interface: {base_wall:.3f} s, {c['steps']} steps, "

@@ -75,13 +75,14 @@ def test_without_sundials_a_walk_goes_through_casadi(monkeypatch):
 
 def test_each_chunk_reports_the_time_in_the_rhs_the_jacobian_and_the_outputs(compiled):
     """Both paths give the seconds spent in the RHS, the Jacobian and the outputs
-    (benchmarks/walk.py)."""
+    (benchmarks/walk.py); the driver also those of the outputs on their own thread."""
     x0, params, pattern = _drop(compiled)
     p = pack_parameters(params, pattern, 0.0)
     for flag in (True, False):
         _, _, stats, failure = integrate_chunk(compiled, x0, p, 20, 1e-3,
                                                IntegratorSettings(direct=flag))
         assert not failure and all(stats[k] > 0 for k in TIMES)
+        assert (stats.get(direct.THREAD_OUTPUTS, 0.0) > 0) == (flag and direct.available(compiled))
 
 
 @needs_sundials

@@ -10,8 +10,10 @@
    - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
      steps, where CasADi evaluates it at every linear-solver setup.
    The outputs (the model's output function) are evaluated here at each sample, as CasADi's
-   path evaluates them after the chunk.  Written for SUNDIALS 6 and 7. */
+   path evaluates them after the chunk, on a second thread while CVODES goes on (Sampler
+   below): they take an eighth of a walk's time.  Written for SUNDIALS 6 and 7. */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -39,7 +41,7 @@ typedef struct {
   int n_arg, n_res;
   double *jx;             /* jac_ode_x's nonzeros */
   const cint *jsp;        /* its sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
-  double t_rhs, t_jac, t_out; /* seconds spent in each and in the outputs */
+  double t_rhs, t_jac;    /* seconds spent in each */
   long n_rhs, n_jac;
 } Model;
 
@@ -220,51 +222,131 @@ static void silent(int code, const char *module, const char *function, char *msg
 #endif
 
 static cint largest(cint a, cint b) { return a > b ? a : b; }
-static cint most(const cint v[3]) { return largest(largest(v[0], v[1]), v[2]); }
 
 #define OUTPUTS_FAILED -100 /* not a CVODES flag: the output function failed */
+#define BATCH 16 /* samples the integrator gets ahead before it wakes the sampler */
 
-/* The outputs at sample k (time t, state y) into y_out's k-th row, where there are outputs. */
-static int sample(Model *m, cfun outputs, double t, const double *y, double *y_out) {
-  double start;
-  int flag;
-  if (!outputs) return 0;
-  start = now();
-  clear(m);
-  m->arg[0] = &t; m->arg[1] = y; m->arg[2] = m->p;
-  m->res[0] = y_out;
-  flag = outputs(m->arg, m->res, m->iw, m->w, 0);
-  m->t_out += now() - start;
-  return flag;
+/* The outputs at the samples, evaluated on a thread of their own behind the integrator: it
+   stores sample k's state and counts it produced; the sampler evaluates every produced sample
+   into y_out, in order, with work arrays of its own. */
+typedef struct {
+  cfun outputs;
+  const double *p, *x;    /* the parameters; the samples' states, n a row */
+  double *y_out, dt;      /* the outputs, n_y a row; the samples' spacing */
+  int n, n_y;
+  const double **arg;
+  double **res;
+  cint *iw;
+  double *w;
+  pthread_mutex_t lock;
+  pthread_cond_t more;
+  int produced, done, finished, failed; /* failed: 1 + the sample whose outputs failed */
+  double seconds;         /* in the output function */
+} Sampler;
+
+static void *sampler_run(void *data) {
+  Sampler *s = (Sampler *)data;
+  for (;;) {
+    int k, upto;
+    pthread_mutex_lock(&s->lock);
+    while (s->done == s->produced && !s->finished) pthread_cond_wait(&s->more, &s->lock);
+    upto = s->produced;
+    pthread_mutex_unlock(&s->lock);
+    if (s->done == upto) return NULL; /* finished, and every sample done */
+    for (k = s->done; k < upto; k++) {
+      double t = s->dt * (k + 1), start = now();
+      int flag;
+      s->arg[0] = &t; s->arg[1] = s->x + (size_t)k * s->n; s->arg[2] = s->p;
+      s->res[0] = s->y_out + (size_t)k * s->n_y;
+      flag = s->outputs(s->arg, s->res, s->iw, s->w, 0);
+      s->seconds += now() - start;
+      if (flag) {
+        pthread_mutex_lock(&s->lock);
+        s->failed = k + 1; s->done = k;
+        pthread_mutex_unlock(&s->lock);
+        return NULL;
+      }
+    }
+    pthread_mutex_lock(&s->lock);
+    s->done = upto;
+    pthread_mutex_unlock(&s->lock);
+  }
+}
+
+/* Sample k's state is stored: the sampler may take it.  Returns 1 + the sample whose outputs
+   failed, or 0. */
+static int produced(Sampler *s, int k) {
+  int failed;
+  pthread_mutex_lock(&s->lock);
+  s->produced = k + 1;
+  if (s->produced - s->done >= BATCH) pthread_cond_signal(&s->more);
+  failed = s->failed;
+  pthread_mutex_unlock(&s->lock);
+  return failed;
+}
+
+/* No more samples: wait for the sampler to finish them. */
+static void drained(Sampler *s, pthread_t thread) {
+  pthread_mutex_lock(&s->lock);
+  s->finished = 1;
+  pthread_cond_signal(&s->more);
+  pthread_mutex_unlock(&s->lock);
+  pthread_join(thread, NULL);
+}
+
+static int sampler_start(Sampler *s, pthread_t *thread, cfun outputs, cwork work,
+                         const double *p, const double *x, double *y_out, double dt, int n,
+                         int n_y) {
+  cint a = 0, r = 0, iw = 0, w = 0;
+  memset(s, 0, sizeof *s);
+  work(&a, &r, &iw, &w);
+  s->outputs = outputs; s->p = p; s->x = x; s->y_out = y_out; s->dt = dt;
+  s->n = n; s->n_y = n_y;
+  s->arg = (const double **)calloc(largest(a, 1), sizeof(double *));
+  s->res = (double **)calloc(largest(r, 1), sizeof(double *));
+  s->iw = (cint *)calloc(largest(iw, 1), sizeof(cint));
+  s->w = (double *)calloc(largest(w, 1), sizeof(double));
+  pthread_mutex_init(&s->lock, NULL);
+  pthread_cond_init(&s->more, NULL);
+  return pthread_create(thread, NULL, sampler_run, s);
+}
+
+static void sampler_free(Sampler *s) {
+  pthread_mutex_destroy(&s->lock);
+  pthread_cond_destroy(&s->more);
+  free(s->arg); free(s->res); free(s->iw); free(s->w);
 }
 
 /* Integrate n_out samples dt apart from x0 at t = 0 (the chunk's start is in p).  out: n_out x
    n states; y_out: n_out x n_y outputs (outputs(t, x, p), the model's output function), or
    none where outputs is NULL; stats: steps, RHS evaluations, linear-solver setups, error-test
    failures, Newton iterations, Newton failures, Jacobians; seconds: in the RHS, in the
-   Jacobian, in the outputs.  Returns the samples reached; *flag is the last CVode flag (0: all
-   reached), *t_fail where it failed. */
+   Jacobian, waiting for the outputs at the end, and in the outputs on their thread.  Returns
+   the samples reached with their outputs; *flag is the last CVode flag (0: all reached),
+   *t_fail where it failed. */
 int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
                  int jac_out, cfun outputs, cwork outputs_work, int n_y, int n,
                  const double *x0, const double *p, int n_out, double dt, double rtol,
                  double atol, double max_step, long max_steps, long jac_every, double *out,
                  double *y_out, long *stats, double *seconds, int *flag, double *t_fail) {
   Model m;
-  cint a[3] = {0}, r[3] = {0}, iw[3] = {0}, w[3] = {0}; /* the outputs' stay 0 without them */
+  Sampler sampler;
+  pthread_t thread;
+  cint a[2] = {0}, r[2] = {0}, iw[2] = {0}, w[2] = {0};
   long v;
-  int k, reached = 0;
+  int k, failed = 0, reached = 0, threaded = 0;
+  double wait;
   sunrealtype t = 0.0;
   SUNContext ctx;
   memset(&m, 0, sizeof m);
   dae_work(&a[0], &r[0], &iw[0], &w[0]);
   jac_work(&a[1], &r[1], &iw[1], &w[1]);
-  if (outputs) outputs_work(&a[2], &r[2], &iw[2], &w[2]);
   m.dae = dae; m.jac = jacf; m.jac_out = jac_out; m.p = p;
-  m.n_arg = (int)most(a); m.n_res = (int)most(r);
+  m.n_arg = (int)largest(a[0], a[1]); m.n_res = (int)largest(r[0], r[1]);
   m.arg = (const double **)calloc(m.n_arg, sizeof(double *));
   m.res = (double **)calloc(m.n_res, sizeof(double *));
-  m.iw = (cint *)calloc(largest(most(iw), 1), sizeof(cint));
-  m.w = (double *)calloc(largest(most(w), 1), sizeof(double));
+  m.iw = (cint *)calloc(largest(largest(iw[0], iw[1]), 1), sizeof(cint));
+  m.w = (double *)calloc(largest(largest(w[0], w[1]), 1), sizeof(double));
   m.jsp = jac_sp(jac_out);
   m.jx = (double *)calloc(largest(m.jsp[2 + m.jsp[1]], 1), sizeof(double));
 #if SUNDIALS_VERSION_MAJOR >= 7
@@ -290,15 +372,26 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetJacFn(mem, jac);
   CVodeSetJacEvalFrequency(mem, jac_every);
   *flag = 0;
-  for (k = 0; k < n_out; k++) {
-    double tk = dt * (k + 1);
-    int f = CVode(mem, tk, y, &t, CV_NORMAL);
+  if (outputs && sampler_start(&sampler, &thread, outputs, outputs_work, p, out, y_out, dt, n,
+                               n_y) == 0) threaded = 1;
+  else if (outputs) failed = 1; /* no thread: no outputs */
+  for (k = 0; k < n_out && !failed; k++) {
+    int f = CVode(mem, dt * (k + 1), y, &t, CV_NORMAL);
     if (f < 0) { *flag = f; *t_fail = t; break; }
     memcpy(out + (size_t)k * n, N_VGetArrayPointer(y), n * sizeof(double));
-    if (sample(&m, outputs, tk, N_VGetArrayPointer(y), y_out + (size_t)k * n_y)) {
-      *flag = OUTPUTS_FAILED; *t_fail = t; break;
-    }
+    if (threaded) failed = produced(&sampler, k);
     reached++;
+  }
+  wait = now();
+  if (threaded) {
+    drained(&sampler, thread);
+    failed = sampler.failed;
+    seconds[3] = sampler.seconds;
+  }
+  if (outputs) sampler_free(&sampler);
+  seconds[2] = now() - wait;
+  if (failed && failed - 1 <= reached) {
+    reached = failed - 1; *flag = OUTPUTS_FAILED; *t_fail = dt * failed;
   }
   CVodeGetNumSteps(mem, &v); stats[0] = v;
   stats[1] = m.n_rhs;
@@ -307,7 +400,7 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeGetNumNonlinSolvIters(mem, &v); stats[4] = v;
   CVodeGetNumNonlinSolvConvFails(mem, &v); stats[5] = v;
   stats[6] = m.n_jac;
-  seconds[0] = m.t_rhs; seconds[1] = m.t_jac; seconds[2] = m.t_out;
+  seconds[0] = m.t_rhs; seconds[1] = m.t_jac;
   CVodeFree(&mem); SUNLinSolFree(LS); SUNMatDestroy(A); N_VDestroy(y); SUNContext_Free(&ctx);
   free(m.arg); free(m.res); free(m.iw); free(m.w); free(m.jx);
   return reached;

@@ -5,7 +5,8 @@ liblapack-dev).
 CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
 most JACOBIAN_EVERY steps), solves the Newton system by its n_q square Schur complement (with
-LAPACK's LU) and evaluates the outputs at each sample.  The BDF method, tolerances, step
+LAPACK's LU) and evaluates the outputs at each sample on a second thread, behind the
+integrator.  The BDF method, tolerances, step
 bound and output times are CasADi's, and so is the accuracy, which the error test keeps; the
 walk takes about two thirds of the time (docs/model.md).  The driver is compiled once per
 machine into the compiled models' cache; without SUNDIALS, or where it does not build, chunks
@@ -42,7 +43,8 @@ FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
          -11: "CV_UNREC_RHSFUNC_ERR", -100: "OUTPUTS_FAILED"}  # cvodes.h; the last the
 # driver's own
 TIMES = ("t_wall_daeF", "t_wall_jacF", "t_wall_outputs")  # seconds in the RHS, the Jacobian
-# (CasADi's names) and the outputs, per chunk
+# (CasADi's names) and the outputs, per chunk, on the integrator's thread (the driver's last)
+THREAD_OUTPUTS = "t_thread_outputs"  # the driver's seconds in the outputs on their own thread
 DOUBLES = ctypes.POINTER(ctypes.c_double)
 
 
@@ -74,8 +76,8 @@ def _build(cc: str, include: Path, out: Path) -> None:
 
 
 def _link(cc: str, include: Path, out: Path, libraries) -> None:
-    run_compiler([[cc, "-shared", "-fPIC", OPT_LEVEL, f"-I{include}", "-o", str(out),
-                   str(SOURCE), *libraries, "-lm"]])
+    run_compiler([[cc, "-shared", "-fPIC", "-pthread", OPT_LEVEL, f"-I{include}", "-o",
+                   str(out), str(SOURCE), *libraries, "-lm"]])
 
 
 def _load(lib: Path) -> ctypes.CDLL | None:
@@ -113,14 +115,15 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
                     ) -> tuple[np.ndarray, np.ndarray, dict, tuple]:
     """The states and the stacked outputs (the model's output function, evaluated by the driver
     at each sample) at the chunk's samples, the solver's counters (with the seconds spent in the
-    RHS, the Jacobian and the outputs: solver.TIMES), and () or, when CVODES fails, its flag's
+    RHS, the Jacobian and waiting for the outputs, solver.TIMES, and in the outputs on their
+    thread, THREAD_OUTPUTS), and () or, when CVODES fails, its flag's
     name, the time it failed at and the last sample's [s] (the samples before it kept);
     solver.py says it in words."""
     model, native = compiled.native, driver()
     x0, p = (np.ascontiguousarray(a, dtype=float) for a in (x0, p))
     n_y = compiled.outputs.nnz_out(0)
     out, y = np.empty((samples, len(x0))), np.empty((samples, n_y))
-    stats, seconds = np.zeros(7, np.int64), np.zeros(3)
+    stats, seconds = np.zeros(7, np.int64), np.zeros(4)
     flag, t_fail = ctypes.c_int(0), ctypes.c_double(0.0)
     per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
     reached = native.gs_integrate(
@@ -133,7 +136,8 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
         y.ctypes.data_as(DOUBLES), stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)),
         seconds.ctypes.data_as(DOUBLES), ctypes.byref(flag), ctypes.byref(t_fail))
     counted = dict(zip(COUNTERS, (int(v) for v in stats)))
-    counted |= {"direct_chunks": 1} | dict(zip(TIMES, (float(v) for v in seconds)))
+    counted |= {"direct_chunks": 1} | dict(zip((*TIMES, THREAD_OUTPUTS),
+                                               (float(v) for v in seconds)))
     if flag.value == 0:
         return out, y, counted, ()
     t0 = float(p[LAYOUT.slices()["t0"]][0])
