@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 
+from gaitsim.body.skeleton import COORDINATES
 from gaitsim.common.errors import InputError
 from gaitsim.cli.fit import GROUND_JSON, RESIDUALS_CSV, RESIDUALS_PNG, add_parser, run
 from gaitsim.patterns.measurements import read_table
@@ -206,3 +207,21 @@ def test_a_wrong_row_count_is_read_by_the_contents_with_a_warning(tmp_path, tria
     cut.write_text("\n".join(lines[:-1] + [lines[-1][:40]]) + "\n")
     (tmp_path / "c").mkdir()
     _assert_exit_2_and_nothing_written(tmp_path / "c", cut)
+
+
+def test_a_rajagopal_knee_without_its_beta_column_still_flexes_positive(tmp_path, trials):
+    """Models made from Rajagopal's (OpenCap's Lai-Uhlrich) drop knee_angle_beta: their knee,
+    flexing positive, is told from gait2392's by its sign, and maps as Rajagopal's does."""
+    path = trials / "opensim_rajagopal_subject11_overground/walk_ik_coordinates.mot"
+    lines = path.read_text().splitlines()
+    names = next(i for i, line in enumerate(lines) if line.startswith("time"))
+    lines[names] = lines[names].replace("knee_angle_r_beta", "beta_r").replace(
+        "knee_angle_l_beta", "beta_l")
+    with_beta = to_gaitsim(read_table(path))
+    without = to_gaitsim(read_table(write(tmp_path, "no_beta.mot", lines)))
+    knee = COORDINATES.index("knee_flexion_r")
+    assert with_beta.coordinate_set == "rajagopal"
+    assert without.coordinate_set.startswith("rajagopal (no knee_angle_beta")
+    assert np.array_equal(without.q, with_beta.q) and np.degrees(without.q[:, knee].max()) > 60
+    gait2392 = to_gaitsim(read_table(trials / IK))
+    assert gait2392.coordinate_set == "gait2392" and np.degrees(gait2392.q[:, knee].max()) > 60

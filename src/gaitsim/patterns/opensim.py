@@ -6,7 +6,9 @@ The pelvis (ground_pelvis joint: body-fixed Z tilt, X list, Y rotation) becomes 
 its orientation is re-expressed as our intrinsic zyx (yaw, pitch, roll), and its origin is moved
 to the midpoint of the hip joint centres.  Joint angles map one to one, except:
 trunk_flexion = -lumbar_extension, knee_flexion = -knee_angle (gait2392) or +knee_angle
-(Rajagopal).  The data lack knee axial rotation and ankle inversion (subtalar locked in IK):
+(Rajagopal, and the models made from it that drop its knee_angle_beta columns, as OpenCap's
+Lai-Uhlrich model does: there a walking knee's median angle, positive, tells them from
+gait2392's, whose knee flexes negative).  The data lack knee axial rotation and ankle inversion (subtalar locked in IK):
 those get neutral (zero) patterns and are reported as such.  Angles and positions no person
 in a lab has (JOINT_LIMIT, HEADING_LIMIT, LAB_REACH) are refused where they stand.
 """
@@ -43,6 +45,8 @@ class CoordinateSet:
 
 GAIT2392 = CoordinateSet("gait2392", (-0.0707, -0.0661, 0.0), -1.0)
 RAJAGOPAL = CoordinateSet("rajagopal", (-0.0563, -0.0785, 0.0), 1.0)
+RAJAGOPAL_KNEE_ONLY = CoordinateSet("rajagopal (no knee_angle_beta; the knee flexes positive)",
+                                    RAJAGOPAL.hip_midpoint, 1.0)
 PELVIS = ("pelvis_tilt", "pelvis_list", "pelvis_rotation")
 
 
@@ -60,12 +64,16 @@ class Kinematics:
 
 
 def identify(table: Table) -> CoordinateSet:
-    """gait2392 or Rajagopal from the column names; anything else is an unknown set."""
+    """gait2392 or Rajagopal from the column names, and without Rajagopal's knee_angle_beta
+    from the knees' median sign; anything else is an unknown set."""
     if "pelvis_tilt" not in table.columns or "hip_flexion_r" not in table.columns:
         raise InputError("unknown coordinate set: expected the OpenSim gait2392 or Rajagopal "
                          "names (pelvis_tilt, hip_flexion_r, knee_angle_r, ...)",
                          file=table.path, where=f"line {table.names_line}")
-    return RAJAGOPAL if "knee_angle_r_beta" in table.columns else GAIT2392
+    if "knee_angle_r_beta" in table.columns:
+        return RAJAGOPAL
+    knees = np.concatenate([table.column(f"knee_angle_{s}") for s in SIDES])
+    return RAJAGOPAL_KNEE_ONLY if np.median(knees) > 0 else GAIT2392
 
 
 def to_gaitsim(table: Table, ground_height: float = 0.0) -> Kinematics:
