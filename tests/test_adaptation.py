@@ -28,6 +28,8 @@ TRIALS = {  # motion, plates, mass [kg], height [m] (None: from its legs)
                 "falisse_subject1_overground/External_Loads_gait_14_mtp.xml", 62.0, None),
     "uhlrich": ("uhlrich_subject1_treadmill/results_ik.sto",
                 "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None),
+    "opencap4": ("opencap_subject4_overground/walking4_ik.mot",
+                 "opencap_subject4_overground/External_Loads.xml", 62.6, None),
 }
 
 

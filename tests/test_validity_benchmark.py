@@ -24,7 +24,7 @@ def _validity():
 
 def test_the_shipped_gains_file_is_read_for_which_trials_it_saw():
     validity = _validity()
-    subject01, subject11, falisse, _ = validity.SUBJECTS
+    subject01, subject11, falisse, *_ = validity.SUBJECTS
     perhaps = "perhaps: a pattern file of the search is not here to read"  # subject11.json
     assert subject01.seen_by(SHIPPED) == (f"its pattern: tuned_walk_heelpad.json's tune; "
                                           f"{perhaps}; its plates: the heelpad pads")
@@ -33,7 +33,7 @@ def test_the_shipped_gains_file_is_read_for_which_trials_it_saw():
 
 def test_a_search_that_left_subject01_out_saw_subject11s_pattern():
     validity = _validity()
-    subject01, subject11, falisse, _ = validity.SUBJECTS
+    subject01, subject11, falisse, *_ = validity.SUBJECTS
     left_out = validity.LEFT_OUT["subject01 (treadmill)"]
     assert subject11.seen_by(left_out).startswith("its pattern: heelpad_without_subject01.json")
     assert falisse.seen_by(left_out) == "nothing"
