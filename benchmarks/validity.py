@@ -98,6 +98,10 @@ SUBJECTS = (
           "nothing"),
     Trial("Uhlrich subject1 (treadmill)", TRIALS / "uhlrich_subject1_treadmill/results_ik.sto",
           TRIALS / "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None, "nothing"),
+    Trial("Falisse subject1 at 1.43 m/s (overground)",
+          TRIALS / "falisse_subject1_fast_overground/IK_gait_67.mot",
+          TRIALS / "falisse_subject1_fast_overground/External_Loads_gait_67.xml", 62.0, None,
+          "nothing"),
     Trial("OpenCap subject4 (overground)", TRIALS / "opencap_subject4_overground/walking4_ik.mot",
           TRIALS / "opencap_subject4_overground/External_Loads.xml", 62.6, None, "nothing"),
 )

@@ -26,6 +26,8 @@ TRIALS = {  # motion, plates, mass [kg], height [m] (None: from its legs)
                   "opensim_rajagopal_subject11_overground/grf_walk.mot", 85.0, None),
     "falisse": ("falisse_subject1_overground/IK_gait_14_mtp.mot",
                 "falisse_subject1_overground/External_Loads_gait_14_mtp.xml", 62.0, None),
+    "falisse_fast": ("falisse_subject1_fast_overground/IK_gait_67.mot",
+                     "falisse_subject1_fast_overground/External_Loads_gait_67.xml", 62.0, None),
     "uhlrich": ("uhlrich_subject1_treadmill/results_ik.sto",
                 "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None),
     "opencap4": ("opencap_subject4_overground/walking4_ik.mot",

@@ -77,10 +77,9 @@ def test_a_windows_datafile_path_is_found_beside_the_xml(tmp_path, trials):
 def test_every_shipped_trial_file_is_the_one_listed(trials):
     """Each data file is listed with its SHA-256 and matches it (the READMEs copied with the
     data are listed too; those written here are not)."""
-    listed = dict(re.findall(r"^([0-9a-f]{64})  (\S+)$", (trials / "README.md").read_text(),
-                             re.M))
+    listed = re.findall(r"^([0-9a-f]{64})  (\S+)$", (trials / "README.md").read_text(), re.M)
     data = {str(p.relative_to(trials)) for p in trials.rglob("*")
             if p.is_file() and p.name != "README.md"}
-    assert data <= set(listed.values())
-    for digest, name in listed.items():
+    assert data <= {name for _, name in listed}  # two copies of one file: listed twice
+    for digest, name in listed:
         assert hashlib.sha256((trials / name).read_bytes()).hexdigest() == digest, name

@@ -225,3 +225,16 @@ def test_a_rajagopal_knee_without_its_beta_column_still_flexes_positive(tmp_path
     assert np.array_equal(without.q, with_beta.q) and np.degrees(without.q[:, knee].max()) > 60
     gait2392 = to_gaitsim(read_table(trials / IK))
     assert gait2392.coordinate_set == "gait2392" and np.degrees(gait2392.q[:, knee].max()) > 60
+
+
+def test_a_blank_line_after_endheader_is_skipped(tmp_path, ik_lines):
+    """SIMM's older header leaves a blank line between 'endheader' and the names: the table
+    reads as without it, its rows counted from the names line."""
+    end = next(i for i, line in enumerate(ik_lines) if line.strip() == "endheader")
+    spaced = write(tmp_path, "spaced.mot", ik_lines[:end + 1] + ["", "  "] + ik_lines[end + 1:])
+    plain, table = read_table(write(tmp_path, "plain.mot", ik_lines)), read_table(spaced)
+    assert np.array_equal(table.time, plain.time) and table.columns.keys() == plain.columns.keys()
+    assert table.names_line == plain.names_line + 2
+    bare = write(tmp_path, "bare.mot", ik_lines[:end + 1] + [""])
+    with pytest.raises(InputError, match="no line of column names after 'endheader'"):
+        read_table(bare)

@@ -99,15 +99,17 @@ def read_table(path: str | Path) -> Table:
 
 
 def _opensim_header(lines: list[str], path: Path) -> tuple[Header, int]:
-    """Header entries (key=value or 'key value') up to 'endheader'; index of the names line."""
+    """Header entries (key=value or 'key value') up to 'endheader'; index of the names line,
+    the first that is not blank after it (SIMM's older header leaves one blank line)."""
     header: Header = {}
     for i, line in enumerate(lines):
         text = line.strip()
         if text.lower() == "endheader":
-            if i + 1 >= len(lines) or not lines[i + 1].strip():
+            names = next((j for j in range(i + 1, len(lines)) if lines[j].strip()), None)
+            if names is None:
                 raise InputError("no line of column names after 'endheader'", file=path,
                                  where=f"line {i + 2}")
-            return header, i + 1
+            return header, names
         key, value = _header_entry(text)
         if key:
             header[key] = (value, i + 1)
