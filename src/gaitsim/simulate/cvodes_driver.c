@@ -356,6 +356,7 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   SUNContext_Create(NULL, &ctx);
 #endif
   N_Vector y = N_VNew_Serial(n, ctx);
+  N_VEnableFusedOps_Serial(y, 1); /* CVODES's vectors, cloned from y, combine in one pass */
   memcpy(N_VGetArrayPointer(y), x0, n * sizeof(double));
   void *mem = CVodeCreate(CV_BDF, ctx);
   CVodeInit(mem, rhs, 0.0, y);
