@@ -8,7 +8,8 @@
      x1 = b1 + g x2: one LU of half the size, an eighth of the work.  The matrices CVODES keeps
      are stored so (Block below): the two scalars of the upper blocks and the lower half;
    - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
-     steps, where CasADi evaluates it at every linear-solver setup.
+     steps, where CasADi evaluates it at every linear-solver setup; and it sets the Newton
+     matrix up again at most every `setup_every` steps (its msbp).
    The outputs (the model's output function) are evaluated here at each sample, as CasADi's
    path evaluates them after the chunk, on a second thread while CVODES goes on (Sampler
    below): they take an eighth of a walk's time.  Written for SUNDIALS 6 and 7. */
@@ -327,7 +328,8 @@ static void sampler_free(Sampler *s) {
 int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
                  int jac_out, cfun outputs, cwork outputs_work, int n_y, int n,
                  const double *x0, const double *p, int n_out, double dt, double rtol,
-                 double atol, double max_step, long max_steps, long jac_every, double *out,
+                 double atol, double max_step, long max_steps, long jac_every,
+                 long setup_every, double *out,
                  double *y_out, long *stats, double *seconds, int *flag, double *t_fail) {
   Model m;
   Sampler sampler;
@@ -372,6 +374,7 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetLinearSolver(mem, LS, A);
   CVodeSetJacFn(mem, jac);
   CVodeSetJacEvalFrequency(mem, jac_every);
+  CVodeSetLSetupFrequency(mem, setup_every);
   *flag = 0;
   if (outputs && sampler_start(&sampler, &thread, outputs, outputs_work, p, out, y_out, dt, n,
                                n_y) == 0) threaded = 1;

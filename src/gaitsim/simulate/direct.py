@@ -4,11 +4,11 @@ liblapack-dev).
 
 CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
-most JACOBIAN_EVERY steps), solves the Newton system by its n_q square Schur complement (with
-LAPACK's LU) and evaluates the outputs at each sample on a second thread, behind the
-integrator.  The BDF method, tolerances, step
-bound and output times are CasADi's, and so is the accuracy, which the error test keeps; the
-walk takes about two thirds of the time (docs/model.md).  The driver is compiled once per
+most JACOBIAN_EVERY steps) and sets the Newton matrix up at most SETUP_EVERY steps apart,
+solves the Newton system by its n_q square Schur complement (with LAPACK's LU) and evaluates
+the outputs at each sample on a second thread, behind the integrator.  The BDF method,
+tolerances, step bound and output times are CasADi's, and so is the accuracy, which the error
+test keeps; the walk takes about half the time (docs/model.md).  The driver is compiled once per
 machine into the compiled models' cache; without SUNDIALS, or where it does not build, chunks
 go through CasADi (solver.py).
 """
@@ -33,8 +33,10 @@ SOURCE = Path(__file__).with_name("cvodes_driver.c")
 LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-llapack"),
              ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core", "-llapack"))
 # SUNDIALS 6, then 7 (its core library apart)
-JACOBIAN_EVERY = 3  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
+JACOBIAN_EVERY = 6  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
 # fails Newton more often than it saves: docs/model.md)
+SETUP_EVERY = 5  # steps at most between two setups of the Newton matrix (CVODES's msbp; its
+# default 20 takes more steps, failing Newton more often: docs/model.md)
 COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
             "n_call_jacF")  # CasADi's names for CVODES's counters, in the driver's order
 FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
@@ -132,7 +134,8 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
         model.outputs, model.outputs_work, n_y, len(x0), x0.ctypes.data_as(DOUBLES),
         p.ctypes.data_as(DOUBLES), samples, ctypes.c_double(dt), ctypes.c_double(settings.rtol),
         ctypes.c_double(settings.atol), ctypes.c_double(settings.max_step),
-        ctypes.c_long(per_sample), ctypes.c_long(JACOBIAN_EVERY), out.ctypes.data_as(DOUBLES),
+        ctypes.c_long(per_sample), ctypes.c_long(JACOBIAN_EVERY), ctypes.c_long(SETUP_EVERY),
+        out.ctypes.data_as(DOUBLES),
         y.ctypes.data_as(DOUBLES), stats.ctypes.data_as(ctypes.POINTER(ctypes.c_long)),
         seconds.ctypes.data_as(DOUBLES), ctypes.byref(flag), ctypes.byref(t_fail))
     counted = dict(zip(COUNTERS, (int(v) for v in stats)))
