@@ -8,9 +8,10 @@ to the midpoint of the hip joint centres.  Joint angles map one to one, except:
 trunk_flexion = -lumbar_extension, knee_flexion = -knee_angle (gait2392) or +knee_angle
 (Rajagopal, and the models made from it that drop its knee_angle_beta columns, as OpenCap's
 Lai-Uhlrich model does: there a walking knee's median angle, positive, tells them from
-gait2392's, whose knee flexes negative).  The data lack knee axial rotation and ankle inversion (subtalar locked in IK):
-those get neutral (zero) patterns and are reported as such.  Angles and positions no person
-in a lab has (JOINT_LIMIT, HEADING_LIMIT, LAB_REACH) are refused where they stand.
+gait2392's, whose knee flexes negative).  The data lack knee axial rotation and ankle
+inversion (subtalar locked in IK): those get neutral (zero) patterns and are reported as such.
+Angles and positions no person in a lab has (JOINT_LIMIT, HEADING_LIMIT, LAB_REACH) are refused
+where they stand.
 """
 
 from __future__ import annotations
