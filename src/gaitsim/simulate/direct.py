@@ -34,9 +34,9 @@ LIBRARIES = (("-lsundials_cvodes", "-lsundials_nvecserial", "-llapack"),
              ("-lsundials_cvodes", "-lsundials_nvecserial", "-lsundials_core", "-llapack"))
 # SUNDIALS 6, then 7 (its core library apart)
 JACOBIAN_EVERY = 6  # steps at most between two Newton Jacobians (CVODES's msbj; its default 51
-# fails Newton more often than it saves: docs/model.md)
+# fails Newton more often than it saves)
 SETUP_EVERY = 5  # steps at most between two setups of the Newton matrix (CVODES's msbp; its
-# default 20 takes more steps, failing Newton more often: docs/model.md)
+# default 20 fails Newton more often and so takes more steps: docs/model.md)
 COUNTERS = ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails",
             "n_call_jacF")  # CasADi's names for CVODES's counters, in the driver's order
 FLAGS = {-1: "CV_TOO_MUCH_WORK", -2: "CV_TOO_MUCH_ACC", -3: "CV_ERR_FAILURE",
