@@ -245,6 +245,17 @@ typedef struct {
   double seconds;         /* in the output function */
 } Sampler;
 
+/* The outputs of sample k into y_out's k-th row; nonzero where the output function failed. */
+static int evaluate(Sampler *s, int k) {
+  double t = s->dt * (k + 1), start = now();
+  int flag;
+  s->arg[0] = &t; s->arg[1] = s->x + (size_t)k * s->n; s->arg[2] = s->p;
+  s->res[0] = s->y_out + (size_t)k * s->n_y;
+  flag = s->outputs(s->arg, s->res, s->iw, s->w, 0);
+  s->seconds += now() - start;
+  return flag;
+}
+
 static void *sampler_run(void *data) {
   Sampler *s = (Sampler *)data;
   for (;;) {
@@ -255,13 +266,7 @@ static void *sampler_run(void *data) {
     pthread_mutex_unlock(&s->lock);
     if (s->done == upto) return NULL; /* finished, and every sample done */
     for (k = s->done; k < upto; k++) {
-      double t = s->dt * (k + 1), start = now();
-      int flag;
-      s->arg[0] = &t; s->arg[1] = s->x + (size_t)k * s->n; s->arg[2] = s->p;
-      s->res[0] = s->y_out + (size_t)k * s->n_y;
-      flag = s->outputs(s->arg, s->res, s->iw, s->w, 0);
-      s->seconds += now() - start;
-      if (flag) {
+      if (evaluate(s, k)) {
         pthread_mutex_lock(&s->lock);
         s->failed = k + 1; s->done = k;
         pthread_mutex_unlock(&s->lock);
@@ -376,24 +381,26 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   CVodeSetJacEvalFrequency(mem, jac_every);
   CVodeSetLSetupFrequency(mem, setup_every);
   *flag = 0;
-  if (outputs && sampler_start(&sampler, &thread, outputs, outputs_work, p, out, y_out, dt, n,
-                               n_y) == 0) threaded = 1;
-  else if (outputs) failed = 1; /* no thread: no outputs */
+  if (outputs) threaded = sampler_start(&sampler, &thread, outputs, outputs_work, p, out, y_out,
+                                       dt, n, n_y) == 0; /* no thread: evaluated here */
   for (k = 0; k < n_out && !failed; k++) {
     int f = CVode(mem, dt * (k + 1), y, &t, CV_NORMAL);
     if (f < 0) { *flag = f; *t_fail = t; break; }
     memcpy(out + (size_t)k * n, N_VGetArrayPointer(y), n * sizeof(double));
     if (threaded) failed = produced(&sampler, k);
+    else if (outputs && evaluate(&sampler, k)) failed = k + 1;
     reached++;
   }
   wait = now();
   if (threaded) {
     drained(&sampler, thread);
     failed = sampler.failed;
+    seconds[2] = now() - wait;
     seconds[3] = sampler.seconds;
+  } else if (outputs) {
+    seconds[2] = sampler.seconds; /* all on this thread */
   }
   if (outputs) sampler_free(&sampler);
-  seconds[2] = now() - wait;
   if (failed && failed - 1 <= reached) {
     reached = failed - 1; *flag = OUTPUTS_FAILED; *t_fail = dt * failed;
   }
