@@ -18,32 +18,40 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 
 import numpy as np
 
 import gaitsim
+from gaitsim.walking import default_walk_parameters
 from validity import SUBJECTS, fitted_body
 
 OUTSIDE = ((), ("y",), ("yaw",), ("y", "yaw"), ("x", "y", "yaw"))
 HELD = ("z", "pitch", "roll")
 
 
+def supported(walk: gaitsim.Walk, outside: tuple[str, ...]) -> gaitsim.Walk:
+    """The walk with exactly the outside components from outside, sharing its adapted pattern,
+    start and compiled model (Walk.varied)."""
+    params = default_walk_parameters(walk.subject.foot_model)
+    return walk.varied(replace(params, support=params.support.from_outside(outside)))
+
+
 def trial_walks(trial, duration: float) -> dict[str, float]:
     """How long a trial's adapted pattern walks with each set of OUTSIDE components [s]."""
     fitted, height = fitted_body(trial)
+    walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, adapt=True)
     walked = {}
     for outside in OUTSIDE:
-        walk = gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, adapt=True,
-                            support=outside)
-        result = walk.run(duration)
+        result = supported(walk, outside).run(duration)
         walked[",".join(outside) or "none"] = float(result.t[-1] - result.t[0])
     return walked
 
 
-def held_walk(lateral: bool, duration: float) -> dict:
+def held_walk(walk: gaitsim.Walk, lateral: bool, duration: float) -> dict:
     """The default walk with HELD (and y, if lateral) from outside: its yaw error and the
     lateral force's stride-periodic share."""
-    walk = gaitsim.Walk(support=HELD + ("y",) * lateral)
+    walk = supported(walk, HELD + ("y",) * lateral)
     result = walk.run(duration)
     yaw = np.degrees(result.q[:, 3] - result.targets[:, 3])
     row = {"walked_s": float(result.t[-1] - result.t[0]),
@@ -91,7 +99,8 @@ def main() -> None:
     for trial in SUBJECTS:
         trials[trial.name] = trial_walks(trial, args.duration)
         print(f"{trial.name}: done", flush=True)
-    held = {", ".join(HELD + ("y",) * lateral): held_walk(lateral, args.duration)
+    default = gaitsim.Walk()
+    held = {", ".join(HELD + ("y",) * lateral): held_walk(default, lateral, args.duration)
             for lateral in (False, True)}
     print(tables(trials, held, args.duration))
     if args.json:

@@ -66,8 +66,8 @@ class Timed:
 
 
 def gaitsim_run(walk, duration, settings):
-    """One walk (results at 1 kHz, in memory): its wall time, the result and the time's
-    breakdown."""
+    """One walk (results at 1 kHz, in memory): its wall time, the result, the time's breakdown
+    and the seconds the outputs took beside it, on the driver's second thread."""
     with Timed() as timed:
         start = time.perf_counter()
         result = walk.run(duration, settings)
@@ -76,9 +76,8 @@ def gaitsim_run(walk, duration, settings):
              "cvodes_and_linear_solves": (timed.integrator - timed.rhs - timed.jacobian
                                           - timed.outputs),
              "outputs": timed.outputs,
-             "python_and_results": wall - timed.integrator,
-             "outputs_on_a_second_thread": timed.overlapped}
-    return wall, result, parts
+             "python_and_results": wall - timed.integrator}
+    return wall, result, parts, timed.overlapped
 
 
 def interleaved(runs: dict, repeat: int) -> dict:
@@ -166,8 +165,8 @@ def main():
     runs = interleaved({"gaitsim": lambda: gaitsim_run(walk, args.duration, settings),
                         "casadi": lambda: gaitsim_run(walk, args.duration, base_settings),
                         "mujoco": mujoco_run}, args.repeat)
-    (wall, result, parts), walls = runs["gaitsim"]
-    (base_wall, base, base_parts), base_walls = runs["casadi"]
+    (wall, result, parts, overlapped), walls = runs["gaitsim"]
+    (base_wall, base, base_parts, _), base_walls = runs["casadi"]
     (mj_wall,), mj_walls = runs["mujoco"]
     engine = "CVODES directly" if result.solver_stats["direct_chunks"] else "CasADi"
     simulated = float(result.t[-1] - result.t[0])
@@ -180,7 +179,8 @@ def main():
                     "steps": stats["nsteps"], "rhs_evaluations": stats["nfevals"],
                     "jacobians": stats["n_call_jacF"], "error_test_failures": stats["netfails"],
                     "us_per_step": 1e6 * wall / stats["nsteps"],
-                    "breakdown_s": parts, "spread": spread(walls), "engine": engine},
+                    "breakdown_s": parts, "outputs_on_a_second_thread_s": overlapped,
+                    "spread": spread(walls), "engine": engine},
         "gaitsim_through_casadi": {"wall_s": base_wall, "steps": base.solver_stats["nsteps"],
                                    "us_per_step": 1e6 * base_wall / base.solver_stats["nsteps"],
                                    "spread": spread(base_walls), "breakdown_s": base_parts,
@@ -203,10 +203,8 @@ def main():
           f"{g['steps']} steps, {g['rhs_evaluations']} RHS, {g['jacobians']} Jacobians, "
           f"{g['error_test_failures']} error-test failures, {g['us_per_step']:.1f} us a step")
     for name, seconds in parts.items():
-        if name != "outputs_on_a_second_thread":
-            print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
-    print(f"  and beside them, the outputs on a second thread: "
-          f"{parts['outputs_on_a_second_thread']:.3f} s")
+        print(f"  {name:26s} {seconds:7.3f} s  {100 * seconds / wall:5.1f} %")
+    print(f"  and beside them, the outputs on a second thread: {overlapped:.3f} s")
     print(f"  {_spread(g['spread'])}; engine: {engine}")
     c = figures["gaitsim_through_casadi"]
     print(f"baseline, through CasADi's CVODES interface: {base_wall:.3f} s, {c['steps']} steps, "
