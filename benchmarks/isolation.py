@@ -31,8 +31,8 @@ HELD = ("z", "pitch", "roll")
 
 
 def supported(walk: gaitsim.Walk, outside: tuple[str, ...]) -> gaitsim.Walk:
-    """The walk with exactly the outside components from outside, sharing its adapted pattern,
-    start and compiled model (Walk.varied)."""
+    """The walk on its foot's default parameters with exactly the outside components from
+    outside, sharing its adapted pattern, start and compiled model (Walk.varied)."""
     params = default_walk_parameters(walk.subject.foot_model)
     return walk.varied(replace(params, support=params.support.from_outside(outside)))
 

@@ -19,32 +19,22 @@ from gaitsim.walking.footprints import HALF, contact_forward, contact_heights, h
 from gaitsim.walking.ground import measured_stance
 from gaitsim.walking.start import static_penetration
 
-TRIALS = {  # motion, plates, mass [kg], height [m] (None: from its legs)
-    "subject01": ("opensim_subject01_treadmill/subject01_walk1_ik.mot",
-                  "opensim_subject01_treadmill/subject01_walk1_grf_15s.mot", 72.6, 1.8034),
-    "subject11": ("opensim_rajagopal_subject11_overground/walk_ik_coordinates.mot",
-                  "opensim_rajagopal_subject11_overground/grf_walk.mot", 85.0, None),
-    "falisse": ("falisse_subject1_overground/IK_gait_14_mtp.mot",
-                "falisse_subject1_overground/External_Loads_gait_14_mtp.xml", 62.0, None),
-    "falisse_fast": ("falisse_subject1_fast_overground/IK_gait_67.mot",
-                     "falisse_subject1_fast_overground/External_Loads_gait_67.xml", 62.0, None),
-    "uhlrich": ("uhlrich_subject1_treadmill/results_ik.sto",
-                "uhlrich_subject1_treadmill/External_Loads.xml", 86.0, None),
-    "opencap4": ("opencap_subject4_overground/walking4_ik.mot",
-                 "opencap_subject4_overground/External_Loads.xml", 62.6, None),
-}
+from conftest import benchmark
+
+VALIDITY = benchmark("validity")  # its shipped trials with plates, and how it fits them
+TRIALS = {trial.name: trial for trial in VALIDITY.SUBJECTS}
+FALISSE, UHLRICH = "Falisse subject1 (overground)", "Uhlrich subject1 (treadmill)"
 
 
-def _walk(trials, name, adapt=True):
-    motion, grf, mass, height = TRIALS[name]
-    fitted = gaitsim.fit_trial(trials / motion, trials / grf)
-    height = height or fitted.pattern.provenance["stature"]["height_m"]
-    return gaitsim.Walk(pattern=fitted.pattern, height=height, mass=mass, adapt=adapt)
+def _walk(name, adapt=True):
+    trial = TRIALS[name]
+    fitted, height = VALIDITY.fitted_body(trial)
+    return gaitsim.Walk(pattern=fitted.pattern, height=height, mass=trial.mass, adapt=adapt)
 
 
 @pytest.mark.parametrize("name", sorted(TRIALS))
-def test_feet_meet_the_ground_at_the_measured_events(trials, name):
-    walk = _walk(trials, name)
+def test_feet_meet_the_ground_at_the_measured_events(name):
+    walk = _walk(name)
     pattern, heights = walk.pattern, contact_heights(walk.model)
     stance = measured_stance(pattern.provenance["events"], pattern.period)
     at = heights_along(heights, pattern.value(np.array([0.0, stance * pattern.period])))
@@ -64,13 +54,13 @@ def test_feet_meet_the_ground_at_the_measured_events(trials, name):
                            half_stride_later(pattern.coefficients[index(right)]), atol=1e-12)
 
 
-@pytest.mark.parametrize("name", ["falisse", "uhlrich"])
-def test_the_adapted_stance_foot_does_not_slide(trials, name):
+@pytest.mark.parametrize("name", [FALISSE, UHLRICH])
+def test_the_adapted_stance_foot_does_not_slide(name):
     """The out-of-sample trials' measured motion slides the stance foot on our body; adapted,
     the foot's points on the ground move at most SLIP through the stance, and a third as fast
     or less, checked also on the foot's lowest point at five times the samples the adaptation
     saw (away from the hand-over from one lowest point to the next)."""
-    measured, walk = _walk(trials, name, adapt=False), _walk(trials, name)
+    measured, walk = _walk(name, adapt=False), _walk(name)
     before, after = walk.pattern.provenance["adaptation"]["slip_rms_m_s"]
     assert after <= SLIP < before / 3
 
@@ -87,18 +77,18 @@ def test_the_adapted_stance_foot_does_not_slide(trials, name):
     assert lowest_point_speed(walk.pattern) < min(2 * SLIP, slid / 2)
 
 
-def test_the_unadapted_heel_misses_the_strike(trials):
+def test_the_unadapted_heel_misses_the_strike():
     """Without the adaptation the shipped out-of-sample trial's heel is far from the ground at
     its measured strike: the test above is not met by the measured motion alone."""
-    walk = _walk(trials, "falisse", adapt=False)
+    walk = _walk(FALISSE, adapt=False)
     z = heights_along(contact_heights(walk.model), walk.pattern.value(np.array([0.0])))
     assert z[0, HEEL].min() > 10e-3
 
 
-def test_walk_adapt_reports_the_change(tmp_path, trials, capsys):
-    motion, grf, _, _ = TRIALS["subject01"]
+def test_walk_adapt_reports_the_change(tmp_path, capsys):
+    subject01 = TRIALS["subject01 (treadmill)"]
     out = tmp_path / "adapted"
-    assert main(["walk", "--trial", str(trials / motion), "--grf", str(trials / grf),
+    assert main(["walk", "--trial", str(subject01.motion), "--grf", str(subject01.grf),
                  "--duration", "4.5", "--adapt", "--out", str(out), "--quiet"]) == 0
     printed = capsys.readouterr().out
     assert "pattern adapted to the body: largest changes hip flexion" in printed

@@ -1,29 +1,13 @@
 """benchmarks/isolation.py's share of a force that repeats with the stride: all of a force
 periodic with the stride, next to none of noise."""
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 
-ROOT = Path(__file__).parents[1]
-
-
-def _isolation():
-    sys.path.insert(0, str(ROOT / "benchmarks"))  # it imports validity.py beside it
-    try:
-        spec = importlib.util.spec_from_file_location("isolation",
-                                                      ROOT / "benchmarks" / "isolation.py")
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(ROOT / "benchmarks"))
-    return module
+from conftest import benchmark
 
 
 def test_a_force_periodic_with_the_stride_is_periodic_all_through_and_noise_is_not():
-    share = _isolation().periodic_share
+    share = benchmark("isolation").periodic_share
     t, period = np.arange(0.0, 20.0, 1e-3), 1.13
     periodic = 100.0 * np.sin(2 * np.pi * t / period) + 30.0 * np.cos(6 * np.pi * t / period)
     rms, repeating = share(t, periodic, period)

@@ -2,28 +2,16 @@
 shipped files describe their pattern items in words after the body, and a search's own file
 names its pattern files."""
 
-import importlib.util
-import sys
-from functools import cache
 from pathlib import Path
 
 import gaitsim
+from conftest import benchmark
 
-ROOT = Path(__file__).parents[1]
 SHIPPED = Path(gaitsim.__file__).parent / "data" / "tuned_walk_heelpad.json"
 
 
-@cache
-def _validity():
-    spec = importlib.util.spec_from_file_location("validity", ROOT / "benchmarks" / "validity.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["validity"] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_the_shipped_gains_file_is_read_for_which_trials_it_saw():
-    validity = _validity()
+    validity = benchmark("validity")
     subject01, subject11, falisse, *_ = validity.SUBJECTS
     perhaps = "perhaps: a pattern file of the search is not here to read"  # subject11.json
     assert subject01.seen_by(SHIPPED) == (f"its pattern: tuned_walk_heelpad.json's tune; "
@@ -32,7 +20,7 @@ def test_the_shipped_gains_file_is_read_for_which_trials_it_saw():
 
 
 def test_a_search_that_left_subject01_out_saw_subject11s_pattern():
-    validity = _validity()
+    validity = benchmark("validity")
     subject01, subject11, falisse, *_ = validity.SUBJECTS
     left_out = validity.LEFT_OUT["subject01 (treadmill)"]
     assert subject11.seen_by(left_out).startswith("its pattern: heelpad_without_subject01.json")

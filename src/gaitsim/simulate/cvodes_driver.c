@@ -12,7 +12,8 @@
      matrix up again at most every `setup_every` steps (its msbp).
    The outputs (the model's output function) are evaluated here at each sample, as CasADi's
    path evaluates them after the chunk, on a second thread while CVODES goes on (Sampler
-   below): they take an eighth of a walk's time.  Written for SUNDIALS 6 and 7. */
+   below), so that their share of a walk's time (docs/model.md) leaves the integrator's path.
+   Written for SUNDIALS 6 and 7. */
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
