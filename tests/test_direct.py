@@ -46,6 +46,18 @@ def test_both_paths_walk_the_same_within_the_accuracy(both_paths):
 
 
 @needs_sundials
+def test_the_drivers_newton_matrix_converges_as_casadis_does(both_paths):
+    """The driver's Newton matrix (M left in, reused, solved by its Schur complement) is CVODES's
+    I - gamma J: its Newton iterations per step are within 10 % of CasADi's, which sets the
+    matrix up from the Jacobian at every setup (a wrong M or a wrong right-hand side of the
+    Schur system takes more iterations, fails them, and shrinks the steps)."""
+    fast, base = (r.solver_stats for r in both_paths)
+    per_step = [s["nniters"] / s["nsteps"] for s in (fast, base)]
+    assert per_step[0] < 1.1 * per_step[1]
+    assert fast["nsteps"] < base["nsteps"]
+
+
+@needs_sundials
 @pytest.mark.parametrize("through", ["direct", "casadi"])
 def test_a_failure_keeps_every_sample_before_it_on_either_path(compiled, through):
     """A drop with too few steps allowed per millisecond fails at the impact, named by its

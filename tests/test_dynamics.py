@@ -2,6 +2,7 @@
 
 from dataclasses import replace
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -49,6 +50,19 @@ def test_compiled_jacobian_equals_the_interpreted_one(compiled):
         a = np.array(jac(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
         b = np.array(interpreted(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
         assert np.max(np.abs(a - b)) <= 1e-9 * max(1.0, np.max(np.abs(b)))
+
+
+def test_the_newton_matrix_s_parts_make_the_jacobian(compiled):
+    """The compiled parts the direct driver sets CVODES's Newton matrix up from (newton.py's
+    newton_matrix, M and [K, D]) make the Jacobian's lower block: M J = [K, D] to 1e-9, M
+    symmetric and positive definite, at states in and out of contact."""
+    p = pack_parameters(ModelParameters(), HeldPose(np.zeros(N_Q)), 0.0)
+    newton = ca.external("newton", str(compiled.library))
+    for x in _random_states(5, seed=5):
+        j = np.array(compiled.jacobian()(0.0, x, [], p, [], np.zeros(2 * N_Q), [], [], [])[1])
+        mass, slopes = (np.array(a) for a in newton(0.0, x, p))
+        assert np.max(np.abs(mass @ j[N_Q:] - slopes)) <= 1e-9 * np.max(np.abs(slopes))
+        assert np.array_equal(mass, mass.T) and np.linalg.eigvalsh(mass).min() > 0
 
 
 def test_newton_jacobian_has_the_stiff_part_of_the_exact_one(compiled):

@@ -27,7 +27,7 @@ from gaitsim.common.version import VERSION
 from gaitsim.dynamics.equations import Model
 from gaitsim.dynamics.cache import built_into, cache_folder, cached, private_copy
 from gaitsim.dynamics.layout import LAYOUT
-from gaitsim.dynamics.newton import dae_jacobian
+from gaitsim.dynamics.newton import dae_jacobian, newton_matrix
 
 OPT_LEVEL = "-O1"  # gcc: -O0 compiles 3x faster but makes the Jacobian 3.5x slower
 OUTPUT_BATCH = 256  # samples per call of the mapped output function
@@ -159,11 +159,12 @@ def _load(lib: Path) -> tuple | None:
 
 
 def _build(model: Model, cc: str, lib: Path) -> None:
-    """Generate C (the RHS with the outputs, and apart the Newton Jacobian), compile the two
+    """Generate C (the RHS with the outputs, and apart the Newton Jacobian with the parts of the
+    Newton matrix it is made of, newton.newton_matrix, for the direct driver), compile the two
     files in parallel on two cores, link them and move the library into place."""
-    dae = model.dae_function()
+    dae, newton = model.dae_function(), newton_matrix(model)
     units = {"gaitsim_rhs": [dae, model.output_function()],
-             "gaitsim_jac": [dae_jacobian(model, dae)]}
+             "gaitsim_jac": [dae_jacobian(model, dae, newton), newton]}
 
     def make(out: Path) -> None:
         tmp = out.parent

@@ -15,7 +15,19 @@ from gaitsim.dynamics.layout import LAYOUT
 from gaitsim.dynamics.tree import ltdl, solve
 
 
-def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
+def newton_matrix(model: Model) -> ca.Function:
+    """M and the stiff forces' slopes [K, D] (n_q x n_q, n_q x 2 n_q, their sparsity kept):
+    d qddot/dx ~ M^-1 [K, D] (dae_jacobian).  The direct driver sets CVODES's Newton matrix up
+    from them with its lower rows times M, [[I, -gamma I], [-gamma K, M - gamma D]], so that no
+    solve with M is needed (simulate/cvodes_driver.c); the Newton iterations are the same."""
+    t, x, p = model.symbols
+    mass, stiffness, damping = _newton_parts(model, t, x, p)
+    return ca.Function("newton", [t, x, p], [mass, ca.horzcat(stiffness, damping)],
+                       ["t", "x", "p"], ["mass", "slopes"]).expand()
+
+
+def dae_jacobian(model: Model, dae: ca.Function, newton: ca.Function | None = None
+                 ) -> ca.Function:
     """The Newton Jacobian CVODES uses, in CasADi's ``jac_dae`` signature: d ode/dx with
     the stiff forces exact and the inertia frozen,
 
@@ -34,26 +46,31 @@ def dae_jacobian(model: Model, dae: ca.Function) -> ca.Function:
     Coriolis and gravity, the stabilisers' dependence on the state, the friction's on q through
     the points' velocities) changes results only within the tolerance, and halves the compile
     time against the exact Jacobian (docs/model.md).  The blocks for t and p are declared zero:
-    gaitsim never asks for sensitivities.
+    gaitsim never asks for sensitivities.  It calls ``newton`` (newton_matrix's, made here
+    unless given), so that generated together the two share its code.
     """
-    t, x, p = model.symbols
-    parts = ca.Function("parts", [t, x, p], _newton_parts(model, t, x, p)).expand()
-    ts, xs, zs, ps, us = dae.sx_in()
-    mass, stiffness, damping = parts(ts, xs, ps)
+    newton = newton or newton_matrix(model)
+    ts, xs, zs, ps, us = dae.mx_in()
     n = model.n_q
-    tree = parents(n)
-    zero, one = ca.SX.zeros(n, n), ca.SX.eye(n)
-    jx = ca.vertcat(ca.horzcat(zero, one),
-                    solve(ltdl(mass, tree), tree, ca.horzcat(stiffness, damping)))
-    outs = [ca.SX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
+    jx = ca.vertcat(ca.horzcat(ca.MX.zeros(n, n), ca.MX.eye(n)),
+                    _tree_solve(newton, n)(*newton(ts, xs, ps)))
+    outs = [ca.MX.sym(f"out_{n}", dae.sparsity_out(i)) for i, n in enumerate(dae.name_out())]
     blocks, names = [], []
     for i, oname in enumerate(dae.name_out()):
         for var, vname in zip((ts, xs, zs, ps, us), dae.name_in()):
             shape = (dae.size1_out(i), var.numel())
-            blocks.append(jx if (i, vname) == (0, "x") else ca.SX(ca.Sparsity(*shape)))
+            blocks.append(jx if (i, vname) == (0, "x") else ca.MX(ca.Sparsity(*shape)))
             names.append(f"jac_{oname}_{vname}")
     return ca.Function("jac_dae", [ts, xs, zs, ps, us, *outs], blocks,
                        [*dae.name_in(), *(f"out_{n}" for n in dae.name_out())], names)
+
+
+def _tree_solve(newton: ca.Function, n: int) -> ca.Function:
+    """M^-1 [K, D] from newton's two outputs, by the LTDL factors along the tree (tree.py)."""
+    mass, slopes = (ca.SX.sym(name, newton.sparsity_out(i)) for i, name in
+                    enumerate(newton.name_out()))
+    tree = parents(n)
+    return ca.Function("tree_solve", [mass, slopes], [solve(ltdl(mass, tree), tree, slopes)])
 
 
 def _newton_parts(model: Model, t, x, p):

@@ -1,12 +1,15 @@
-/* SUNDIALS CVODES driven directly on the compiled model's dae and jac_dae (simulate/direct.py).
+/* SUNDIALS CVODES driven directly on the compiled model's dae and newton (simulate/direct.py).
 
    The same BDF method, tolerances, step bound and output times as CasADi's CVODES interface;
-   two things differ, both in the Newton iteration only (the error test keeps the accuracy):
-   - the Newton system is solved by its Schur complement.  CVODES's matrix is A = I - g J with
-     J = [[0, I], [Jq, Jv]] (dynamics/newton.py), so A = [[I, -g I], [A21, A22]]; eliminating
-     the first block row leaves S x2 = b2 - A21 b1, S = A22 + g A21 (n/2 square), and
+   three things differ, all in the Newton iteration only (the error test keeps the accuracy):
+   - the Newton matrix is set up with M left in.  CVODES's matrix is A = I - g J with
+     J = [[0, I], M^-1 [K, D]] (dynamics/newton.py); the driver keeps its lower rows times M,
+     [[I, -g I], [-g K, M - g D]], and multiplies the right-hand side's lower half by M, which
+     gives the same solution without a solve with M when the Jacobian is evaluated;
+   - the Newton system is solved by its Schur complement: eliminating the first block row of
+     [[I, -g I], [A21, A22]] leaves S x2 = M b2 - A21 b1, S = A22 + g A21 (n/2 square), and
      x1 = b1 + g x2: one LU of half the size, an eighth of the work.  The matrices CVODES keeps
-     are stored so (Block below): the two scalars of the upper blocks and the lower half;
+     are stored so (Block below): the two scalars of the upper blocks, the lower half and M;
    - CVODES's own Jacobian reuse decides when to evaluate J again, at most every `jac_every`
      steps, where CasADi evaluates it at every linear-solver setup; and it sets the Newton
      matrix up again at most every `setup_every` steps (its msbp).
@@ -33,16 +36,15 @@ typedef int (*cwork)(cint *sz_arg, cint *sz_res, cint *sz_iw, cint *sz_w);
 typedef const cint *(*csparsity)(cint i);
 
 typedef struct {
-  cfun dae, jac;
-  int jac_out;            /* jac_ode_x's index among jac_dae's outputs */
+  cfun dae, newton;
   const double *p;
   const double **arg;     /* work arrays sized by the functions' own work queries */
   double **res;
   cint *iw;
   double *w;
   int n_arg, n_res;
-  double *jx;             /* jac_ode_x's nonzeros */
-  const cint *jsp;        /* its sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
+  double *nz[2];          /* newton's outputs' nonzeros: M, [K, D] */
+  const cint *sp[2];      /* their sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
   double t_rhs, t_jac;    /* seconds spent in each */
   long n_rhs, n_jac;
 } Model;
@@ -59,10 +61,12 @@ static void clear(Model *m) {
   for (i = 0; i < m->n_res; i++) m->res[i] = 0;
 }
 
-/* A matrix [[d I, u I], [L]] (L: the lower h x 2h half, column-major), the shape of J and of
-   A = I - g J: CVODES copies, zeroes and scales its matrices at every linear-solver setup, and
-   these operations touch half the numbers a dense matrix has. */
-typedef struct { sunindextype h; sunrealtype d, u, *low; } Block;
+/* A matrix X = [[d I, u I], M^-1 L] kept as d, u, L (the lower h x 2h half, column-major) and
+   M (h x h, column-major), the shape of J and of A = I - g J: CVODES copies, zeroes and scales
+   its matrices at every linear-solver setup, and these operations touch half the numbers a
+   dense matrix has.  M is the mass matrix at the last Jacobian: the identity's lower rows are
+   M^-1 M, so adding I adds M to L's right half; zeroing X zeroes L and keeps M. */
+typedef struct { sunindextype h; sunrealtype d, u, *low, *mass; } Block;
 #define BLOCK(A) ((Block *)(A)->content)
 
 static SUNMatrix block_new(sunindextype h, SUNContext ctx);
@@ -70,7 +74,7 @@ static SUNMatrix_ID block_id(SUNMatrix A) { (void)A; return SUNMATRIX_CUSTOM; }
 static SUNMatrix block_clone(SUNMatrix A) { return block_new(BLOCK(A)->h, A->sunctx); }
 
 static void block_destroy(SUNMatrix A) {
-  if (A->content) { free(BLOCK(A)->low); free(A->content); }
+  if (A->content) { free(BLOCK(A)->low); free(BLOCK(A)->mass); free(A->content); }
   A->content = NULL;
   SUNMatFreeEmpty(A);
 }
@@ -86,6 +90,7 @@ static int block_copy(SUNMatrix A, SUNMatrix B) { /* B = A */
   Block *a = BLOCK(A), *b = BLOCK(B);
   b->d = a->d; b->u = a->u;
   memcpy(b->low, a->low, 2 * a->h * a->h * sizeof(sunrealtype));
+  memcpy(b->mass, a->mass, a->h * a->h * sizeof(sunrealtype));
   return 0;
 }
 
@@ -94,15 +99,7 @@ static int block_scaleaddi(sunrealtype c, SUNMatrix A) { /* A = c A + I */
   sunindextype i, h = b->h;
   b->d = c * b->d + 1.0; b->u *= c;
   for (i = 0; i < 2 * h * h; i++) b->low[i] *= c;
-  for (i = 0; i < h; i++) b->low[(h + i) * h + i] += 1.0;
-  return 0;
-}
-
-static int block_scaleadd(sunrealtype c, SUNMatrix A, SUNMatrix B) { /* A = c A + B */
-  Block *a = BLOCK(A), *b = BLOCK(B);
-  sunindextype i;
-  a->d = c * a->d + b->d; a->u = c * a->u + b->u;
-  for (i = 0; i < 2 * a->h * a->h; i++) a->low[i] = c * a->low[i] + b->low[i];
+  for (i = 0; i < h * h; i++) b->low[h * h + i] += b->mass[i];
   return 0;
 }
 
@@ -111,10 +108,10 @@ static SUNMatrix block_new(sunindextype h, SUNContext ctx) {
   Block *b = (Block *)malloc(sizeof *b);
   b->h = h; b->d = b->u = 0.0;
   b->low = (sunrealtype *)calloc(2 * h * h, sizeof(sunrealtype));
+  b->mass = (sunrealtype *)calloc(h * h, sizeof(sunrealtype));
   A->content = b;
   A->ops->getid = block_id; A->ops->clone = block_clone; A->ops->destroy = block_destroy;
-  A->ops->zero = block_zero; A->ops->copy = block_copy; A->ops->scaleadd = block_scaleadd;
-  A->ops->scaleaddi = block_scaleaddi;
+  A->ops->zero = block_zero; A->ops->copy = block_copy; A->ops->scaleaddi = block_scaleaddi;
   return A;
 }
 
@@ -134,34 +131,42 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   return 0;
 }
 
-/* J into a Block: its upper half must be [0, I] (dynamics/newton.py); anything else there is
-   an error that stops the integration. */
+/* CasADi's compressed sparsity: nrow, ncol, then 1 where dense (a colind starts with 0),
+   else colind[ncol + 1] and row[nnz]. */
+static int dense(const cint *sp) { return sp[2] == 1; }
+static cint nonzeros(const cint *sp) { return dense(sp) ? sp[0] * sp[1] : sp[2 + sp[1]]; }
+
+/* Scatter a newton output's nonzeros (sparsity sp) into a column-major array of nrow rows. */
+static void scatter(const cint *sp, const double *nz, double *out) {
+  cint c, k, nrow = sp[0], ncol = sp[1];
+  const cint *colind = sp + 2, *row = sp + 2 + ncol + 1;
+  if (dense(sp)) { memcpy(out, nz, nrow * ncol * sizeof(double)); return; }
+  for (c = 0; c < ncol; c++)
+    for (k = colind[c]; k < colind[c + 1]; k++) out[c * nrow + row[k]] = nz[k];
+}
+
+/* J into a Block: [[0, I], M^-1 [K, D]] from newton's M and [K, D]. */
 static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
                N_Vector t1, N_Vector t2, N_Vector t3) {
   Model *m = (Model *)user;
   Block *b = BLOCK(J);
   double tt = t, start = now();
-  cint c, k, ncol = m->jsp[1], h = b->h;
-  const cint *colind = m->jsp + 2, *row = m->jsp + 2 + ncol + 1;
-  (void)t1; (void)t2; (void)t3;
+  (void)fy; (void)t1; (void)t2; (void)t3;
   clear(m);
-  m->arg[0] = &tt; m->arg[1] = N_VGetArrayPointer(y); m->arg[3] = m->p;
-  m->arg[5] = N_VGetArrayPointer(fy);
-  m->res[m->jac_out] = m->jx;
-  if (m->jac(m->arg, m->res, m->iw, m->w, 0)) return -1;
+  m->arg[0] = &tt; m->arg[1] = N_VGetArrayPointer(y); m->arg[2] = m->p;
+  m->res[0] = m->nz[0]; m->res[1] = m->nz[1];
+  if (m->newton(m->arg, m->res, m->iw, m->w, 0)) return -1;
   block_zero(J);
+  memset(b->mass, 0, b->h * b->h * sizeof(sunrealtype));
   b->u = 1.0;
-  for (c = 0; c < ncol; c++)
-    for (k = colind[c]; k < colind[c + 1]; k++) {
-      if (row[k] >= h) b->low[c * h + row[k] - h] = m->jx[k];
-      else if (m->jx[k] != (c == row[k] + h ? 1.0 : 0.0)) return -1;
-    }
+  scatter(m->sp[0], m->nz[0], b->mass);
+  scatter(m->sp[1], m->nz[1], b->low);
   m->t_jac += now() - start; m->n_jac++;
   return 0;
 }
 
-/* The Schur-complement linear solver (above), on a Block A = [[d I, u I], [A21, A22]]:
-   S = A22 - (u / d) A21, S x2 = b2 - A21 b1 / d, x1 = (b1 - u x2) / d. */
+/* The Schur-complement linear solver (above), on a Block A = [[d I, u I], M^-1 [A21, A22]]:
+   S = A22 - (u / d) A21, S x2 = M b2 - A21 b1 / d, x1 = (b1 - u x2) / d. */
 typedef struct { int h; sunrealtype *s; int *piv; sunrealtype *r; } Schur; /* s: column-major */
 
 static SUNLinearSolver_Type schur_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
@@ -185,11 +190,11 @@ static int schur_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector x, N_Vector b,
   int h = c->h, i, j, one = 1, info;
   sunrealtype *xs = N_VGetArrayPointer(x), *bs = N_VGetArrayPointer(b);
   (void)tol;
-  for (i = 0; i < h; i++) c->r[i] = bs[h + i];
+  for (i = 0; i < h; i++) c->r[i] = 0.0;
   for (j = 0; j < h; j++) {
-    sunrealtype bj = bs[j] / a->d;
-    const sunrealtype *col = a->low + j * h;
-    for (i = 0; i < h; i++) c->r[i] -= col[i] * bj;
+    sunrealtype bj = bs[j] / a->d, b2 = bs[h + j];
+    const sunrealtype *col = a->low + j * h, *mass = a->mass + j * h;
+    for (i = 0; i < h; i++) c->r[i] += mass[i] * b2 - col[i] * bj;
   }
   dgetrs_("N", &h, &one, c->s, &h, c->piv, c->r, &h, &info);
   for (i = 0; i < h; i++) { xs[h + i] = c->r[i]; xs[i] = (bs[i] - a->u * c->r[i]) / a->d; }
@@ -330,9 +335,10 @@ static void sampler_free(Sampler *s) {
    failures, Newton iterations, Newton failures, Jacobians; seconds: in the RHS, in the
    Jacobian, waiting for the outputs at the end, and in the outputs on their thread.  Returns
    the samples reached with their outputs; *flag is the last CVode flag (0: all reached),
-   *t_fail where it failed. */
-int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity jac_sp,
-                 int jac_out, cfun outputs, cwork outputs_work, int n_y, int n,
+   *t_fail where it failed; a newton whose outputs are not n/2 x n/2 and n/2 x n fails at once
+   with CV_LINIT_FAIL. */
+int gs_integrate(cfun dae, cwork dae_work, cfun newton, cwork newton_work,
+                 csparsity newton_sp, cfun outputs, cwork outputs_work, int n_y, int n,
                  const double *x0, const double *p, int n_out, double dt, double rtol,
                  double atol, double max_step, long max_steps, long jac_every,
                  long setup_every, double *out,
@@ -342,21 +348,28 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   pthread_t thread;
   cint a[2] = {0}, r[2] = {0}, iw[2] = {0}, w[2] = {0};
   long v;
-  int k, failed = 0, reached = 0, threaded = 0;
+  int i, k, failed = 0, reached = 0, threaded = 0;
   double wait;
   sunrealtype t = 0.0;
   SUNContext ctx;
   memset(&m, 0, sizeof m);
+  for (i = 0; i < 2; i++) {
+    m.sp[i] = newton_sp(i);
+    if (m.sp[i][0] != n / 2 || m.sp[i][1] != (i + 1) * (n / 2)) {
+      *flag = CV_LINIT_FAIL; *t_fail = 0.0;
+      return 0;
+    }
+  }
   dae_work(&a[0], &r[0], &iw[0], &w[0]);
-  jac_work(&a[1], &r[1], &iw[1], &w[1]);
-  m.dae = dae; m.jac = jacf; m.jac_out = jac_out; m.p = p;
+  newton_work(&a[1], &r[1], &iw[1], &w[1]);
+  m.dae = dae; m.newton = newton; m.p = p;
   m.n_arg = (int)largest(a[0], a[1]); m.n_res = (int)largest(r[0], r[1]);
   m.arg = (const double **)calloc(m.n_arg, sizeof(double *));
   m.res = (double **)calloc(m.n_res, sizeof(double *));
   m.iw = (cint *)calloc(largest(largest(iw[0], iw[1]), 1), sizeof(cint));
   m.w = (double *)calloc(largest(largest(w[0], w[1]), 1), sizeof(double));
-  m.jsp = jac_sp(jac_out);
-  m.jx = (double *)calloc(largest(m.jsp[2 + m.jsp[1]], 1), sizeof(double));
+  for (i = 0; i < 2; i++)
+    m.nz[i] = (double *)calloc(largest(nonzeros(m.sp[i]), 1), sizeof(double));
 #if SUNDIALS_VERSION_MAJOR >= 7
   SUNContext_Create(SUN_COMM_NULL, &ctx);
   SUNContext_ClearErrHandlers(ctx); /* the flag says it */
@@ -414,6 +427,6 @@ int gs_integrate(cfun dae, cwork dae_work, cfun jacf, cwork jac_work, csparsity 
   stats[6] = m.n_jac;
   seconds[0] = m.t_rhs; seconds[1] = m.t_jac;
   CVodeFree(&mem); SUNLinSolFree(LS); SUNMatDestroy(A); N_VDestroy(y); SUNContext_Free(&ctx);
-  free(m.arg); free(m.res); free(m.iw); free(m.w); free(m.jx);
+  free(m.arg); free(m.res); free(m.iw); free(m.w); free(m.nz[0]); free(m.nz[1]);
   return reached;
 }

@@ -4,7 +4,8 @@ liblapack-dev).
 
 CasADi's CVODES interface evaluates the Newton Jacobian at every linear-solver setup and
 factorises the whole 2 n_q square Newton matrix; the driver lets CVODES reuse the Jacobian (at
-most JACOBIAN_EVERY steps) and sets the Newton matrix up at most SETUP_EVERY steps apart,
+most JACOBIAN_EVERY steps) and sets the Newton matrix up at most SETUP_EVERY steps apart, from
+M and [K, D] (dynamics/newton.newton_matrix: no solve with M, its lower rows times M),
 solves the Newton system by its n_q square Schur complement (with LAPACK's LU) and evaluates
 the outputs at each sample on a second thread, behind the integrator.  The BDF method,
 tolerances, step bound and output times are CasADi's, and so is the accuracy, which the error
@@ -129,8 +130,7 @@ def integrate_chunk(compiled: CompiledModel, x0: np.ndarray, p: np.ndarray, samp
     flag, t_fail = ctypes.c_int(0), ctypes.c_double(0.0)
     per_sample = max(1, round(settings.max_steps * 1e3 * dt))  # CVODES counts per sample
     reached = native.gs_integrate(
-        model.dae, model.dae_work, model.jac_dae, model.jac_dae_work,
-        model.jac_dae_sparsity_out, compiled.jacobian().index_out("jac_ode_x"),
+        model.dae, model.dae_work, model.newton, model.newton_work, model.newton_sparsity_out,
         model.outputs, model.outputs_work, n_y, len(x0), x0.ctypes.data_as(DOUBLES),
         p.ctypes.data_as(DOUBLES), samples, ctypes.c_double(dt), ctypes.c_double(settings.rtol),
         ctypes.c_double(settings.atol), ctypes.c_double(settings.max_step),
