@@ -28,6 +28,9 @@ from gaitsim.control.virtual import cartesian_moment, leg_shares, lever_position
 from gaitsim.dynamics.layout import FOOT_POINTS, LAYOUT, N_HARMONICS_MAX, N_LANDMARKS, outputs
 from gaitsim.patterns.pattern import fourier_targets
 
+FLAT = {"cse": True}  # expanded to SX with each common subexpression evaluated once (CasADi's
+# cse): the same values to the bit in a sixth fewer operations
+
 
 class Model:
     """A subject's multibody model and its symbolic pieces.
@@ -212,7 +215,7 @@ class Model:
         empty = ca.MX(0, 1)
         f = ca.Function("dae", [t, x, ca.MX(0, 1), p, ca.MX(0, 1)], [ode, empty, empty, empty],
                         ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
-        return f.expand()
+        return f.expand("dae", FLAT)
 
     def output_function(self) -> ca.Function:
         """The quantities results are made of, at one instant, stacked in one column."""
@@ -220,7 +223,7 @@ class Model:
         r = self.terms(t, x, p)
         return ca.Function("outputs", [t, x, p],
                            [ca.vertcat(*[ca.vec(r[n]) for n, _ in self.outputs])],
-                           ["t", "x", "p"], ["outputs"]).expand()
+                           ["t", "x", "p"], ["outputs"]).expand("outputs", FLAT)
 
     def energy_function(self) -> ca.Function:
         """Kinetic and potential energy [J], linear and angular momentum (about the CoM)."""

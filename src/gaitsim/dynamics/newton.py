@@ -9,8 +9,8 @@ from gaitsim.body.subject import N_POINTS
 from gaitsim.contact import point_force
 from gaitsim.control.support import supporting_wrench
 from gaitsim.control.virtual import leg_shares
-from gaitsim.dynamics.equations import (Model, contact_forces, foot_fz, patch_moment, point_law,
-                                        targets, trunk_between_feet, weights_of)
+from gaitsim.dynamics.equations import (FLAT, Model, contact_forces, foot_fz, patch_moment,
+                                        point_law, targets, trunk_between_feet, weights_of)
 from gaitsim.dynamics.layout import LAYOUT
 from gaitsim.dynamics.tree import ltdl, solve
 
@@ -23,7 +23,7 @@ def newton_matrix(model: Model) -> ca.Function:
     t, x, p = model.symbols
     mass, stiffness, damping = _newton_parts(model, t, x, p)
     return ca.Function("newton", [t, x, p], [mass, ca.horzcat(stiffness, damping)],
-                       ["t", "x", "p"], ["mass", "slopes"]).expand()
+                       ["t", "x", "p"], ["mass", "slopes"]).expand("newton", FLAT)
 
 
 def dae_jacobian(model: Model, dae: ca.Function, newton: ca.Function | None = None
