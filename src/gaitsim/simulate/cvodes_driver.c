@@ -44,7 +44,7 @@ typedef struct {
   double *w;
   int n_arg, n_res;
   double *nz[2];          /* newton's outputs' nonzeros: M, [K, D] */
-  const cint *sp[2];      /* their sparsity: nrow, ncol, colind[ncol + 1], row[nnz] */
+  const cint *sp[2];      /* their sparsity, CasADi's compressed form (dense below) */
   double t_rhs, t_jac;    /* seconds spent in each */
   long n_rhs, n_jac;
 } Model;
