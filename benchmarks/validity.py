@@ -13,10 +13,12 @@ searches used the trial: only a trial that none has seen measures validity out o
 With --gains, the gains of another search: benchmarks/gains/ holds searches that left a subject
 out (each file says how it was found), so that subject is walked on gains that never saw it.
 --loso walks each subject on the search that left it out (LEFT_OUT; the shipped gains for
-those no shipped search has seen).
+those no shipped search has seen).  --feedback F, with --feedforward, multiplies the sagittal
+joints' driving gains (hip, knee and ankle flexion, kappa and nu) by F, so that the trial's own
+torques carry more of the walk and the feedback less.
 
-    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--feedforward]
-        [--gains FILE | --loso] [--json FILE]
+    python benchmarks/validity.py [--duration 20] [--foot heelpad] [--adapt] [--feedforward
+        [--feedback F]] [--gains FILE | --loso] [--json FILE]
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ from gaitsim.walking.gains import walk_parameters
 
 TRIALS = Path(gaitsim.__file__).parent / "data" / "trials"
 JOINTS = ("hip_flexion_r", "knee_flexion_r", "ankle_dorsiflexion_r")
+SAGITTAL = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion")  # the joints --feedback scales
 
 
 @dataclass(frozen=True)
@@ -116,18 +119,23 @@ LEFT_OUT = {"subject01 (treadmill)": GAINS / "heelpad_without_subject01.json",
 class Variant:
     """How every trial is walked: the foot, the pattern adapted first (walk --adapt), the driving
     torques carrying the trial's inverse dynamics (walk --feedforward), the gains of a
-    tuned-gains file (walk --gains; None: the foot's shipped gains)."""
+    tuned-gains file (walk --gains; None: the foot's shipped gains), and the factor on the
+    sagittal joints' driving gains (SAGITTAL; 1: as they are)."""
 
     foot: str = DEFAULT_FOOT
     adapt: bool = False
     feedforward: bool = False
     gains: Path | None = None
+    feedback: float = 1.0
 
     def params(self):
         """The walk's parameters for the reference body (None: the foot's default walk)."""
-        if self.gains is None:
+        if self.gains is None and self.feedback == 1.0:
             return None
-        return walk_parameters(read_gains(self.gains)[0], self.foot)
+        params = walk_parameters(read_gains(self.gains)[0] if self.gains else None, self.foot)
+        gains = {name: replace(g, kappa=g.kappa * self.feedback, nu=g.nu * self.feedback)
+                 if name.startswith(SAGITTAL) else g for name, g in params.driving.gains.items()}
+        return replace(params, driving=replace(params.driving, gains=gains))
 
 
 def fitted_body(trial: Trial):
@@ -221,6 +229,8 @@ def main() -> None:
                         "first, as walk --adapt does")
     parser.add_argument("--feedforward", action="store_true", help="the driving torques carry "
                         "each trial's inverse dynamics, as walk --feedforward does")
+    parser.add_argument("--feedback", type=float, default=1.0, help="with --feedforward: the "
+                        "hip, knee and ankle flexion's driving gains times this, in (0, 1] (1)")
     parser.add_argument("--gains", type=Path, help="a tuned-gains file of `gaitsim tune` "
                         "(default: the foot's shipped gains); the column seen says which "
                         "trials its search walked")
@@ -230,7 +240,9 @@ def main() -> None:
     args = parser.parse_args()
     if args.loso and args.gains:
         parser.error("--loso chooses the gains of each subject: give no --gains with it")
-    variant = Variant(args.foot, args.adapt, args.feedforward, args.gains)
+    if not 0.0 < args.feedback <= 1.0 or (args.feedback != 1.0 and not args.feedforward):
+        parser.error("--feedback takes a factor in (0, 1], with --feedforward")
+    variant = Variant(args.foot, args.adapt, args.feedforward, args.gains, args.feedback)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, trial in enumerate(SUBJECTS):
