@@ -1,4 +1,5 @@
-"""The Newton Jacobian CVODES uses: d f / d x with the stiff forces exact, the inertia frozen."""
+"""The Newton Jacobian CVODES uses: d f / d x with the stiff forces exact, the inertia frozen;
+and its parts M and [K, D], from which the direct driver sets its Newton matrix up."""
 
 from __future__ import annotations
 
