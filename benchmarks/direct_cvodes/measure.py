@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 import gaitsim
+from gaitsim.simulate import IntegratorSettings
 from gaitsim.simulate import run as run_module
 from gaitsim.simulate import solver
 from gaitsim.simulate.solver import STAT_KEYS
@@ -68,11 +69,15 @@ def direct_chunk(driver: ctypes.CDLL):
     return integrate
 
 
+THROUGH_CASADI = IntegratorSettings(direct=False)  # the baseline, and the same settings for
+# this driver's runs (which replace the chunks' integration whatever direct says)
+
+
 def timed(walk, duration: float, repeat: int):
     best = None
     for _ in range(repeat):
         start = time.perf_counter()
-        result = walk.run(duration)
+        result = walk.run(duration, THROUGH_CASADI)
         wall = time.perf_counter() - start
         best = (wall, result) if best is None or wall < best[0] else best
     return best
