@@ -133,9 +133,9 @@ class Variant:
         if self.gains is None and self.feedback == 1.0:
             return None
         params = walk_parameters(read_gains(self.gains)[0] if self.gains else None, self.foot)
-        gains = {name: replace(g, kappa=g.kappa * self.feedback, nu=g.nu * self.feedback)
-                 if name.startswith(SAGITTAL) else g for name, g in params.driving.gains.items()}
-        return replace(params, driving=replace(params.driving, gains=gains))
+        scaled = {name: replace(g, kappa=g.kappa * self.feedback, nu=g.nu * self.feedback)
+                  for name, g in params.driving.gains.items() if name.startswith(SAGITTAL)}
+        return replace(params, driving=params.driving.with_gains(**scaled))
 
 
 def fitted_body(trial: Trial):

@@ -50,7 +50,7 @@ def dae_jacobian(model: Model, dae: ca.Function, newton: ca.Function | None = No
     gaitsim never asks for sensitivities.  It calls ``newton`` (newton_matrix's, made here
     unless given), so that generated together the two share its code.
     """
-    newton = newton or newton_matrix(model)
+    newton = newton_matrix(model) if newton is None else newton
     ts, xs, zs, ps, us = dae.mx_in()
     n = model.n_q
     jx = ca.vertcat(ca.horzcat(ca.MX.zeros(n, n), ca.MX.eye(n)),

@@ -136,11 +136,12 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
 static int dense(const cint *sp) { return sp[2] == 1; }
 static cint nonzeros(const cint *sp) { return dense(sp) ? sp[0] * sp[1] : sp[2 + sp[1]]; }
 
-/* Scatter a newton output's nonzeros (sparsity sp) into a column-major array of nrow rows. */
+/* A newton output's nonzeros (sparsity sp) as the whole column-major nrow x ncol array out. */
 static void scatter(const cint *sp, const double *nz, double *out) {
   cint c, k, nrow = sp[0], ncol = sp[1];
   const cint *colind = sp + 2, *row = sp + 2 + ncol + 1;
   if (dense(sp)) { memcpy(out, nz, nrow * ncol * sizeof(double)); return; }
+  memset(out, 0, nrow * ncol * sizeof(double));
   for (c = 0; c < ncol; c++)
     for (k = colind[c]; k < colind[c + 1]; k++) out[c * nrow + row[k]] = nz[k];
 }
@@ -156,9 +157,7 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
   m->arg[0] = &tt; m->arg[1] = N_VGetArrayPointer(y); m->arg[2] = m->p;
   m->res[0] = m->nz[0]; m->res[1] = m->nz[1];
   if (m->newton(m->arg, m->res, m->iw, m->w, 0)) return -1;
-  block_zero(J);
-  memset(b->mass, 0, b->h * b->h * sizeof(sunrealtype));
-  b->u = 1.0;
+  b->d = 0.0; b->u = 1.0;
   scatter(m->sp[0], m->nz[0], b->mass);
   scatter(m->sp[1], m->nz[1], b->low);
   m->t_jac += now() - start; m->n_jac++;
