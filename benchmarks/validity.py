@@ -5,9 +5,10 @@ fitted to it (`fit_trial`), walked on the average male scaled to the subject's h
 legs' estimate where the trial states none) and mass, with the shipped foot and gains, for
 --duration seconds without support, as `gaitsim walk --trial MOTION --grf FORCES --mass M`
 does.  Per subject: whether it walks the whole duration or the time it falls, its lateral
-drift, how high the fitted pattern holds the heel (its lower point) at the measured heel strike
-and how long a foot is down (against the plates), the vertical force's largest difference, RMSE and r per foot and
-the fore-aft RMSE against its plates (`gaitsim validate`), and the right leg's joint moments' r
+drift, how high the fitted pattern holds the heel (its lower point) at the measured heel strike,
+how far above the ground its swing foot passes and how long a foot is down (against the
+plates), the vertical force's largest difference, RMSE and r per foot and the fore-aft RMSE
+against its plates (`gaitsim validate`), and the right leg's joint moments' r
 against the trial's inverse dynamics (`gaitsim inverse`).  The column "seen" says which of the
 searches used the trial: only a trial that none has seen measures validity out of sample.
 With --gains, the gains of another search: benchmarks/gains/ holds searches that left a subject
@@ -170,6 +171,7 @@ def walked(trial: Trial, variant: Variant, duration: float, out: Path) -> dict:
            "lateral_drift_m": summary["lateral_drift_m"],
            "heel_height_at_measured_strike_mm": None if strike is None else
            -max(strike["heel_medial"], strike["heel_lateral"]),
+           "swing_clearance_mm": ground.get("swing_clearance_mm"),
            "stance_percent": ground["stance_percent"],
            "measured_stance_percent": ground["measured_stance_percent"],
            "adaptation": walk.pattern.provenance.get("adaptation")}
@@ -200,9 +202,9 @@ def _cell(value, spec: str) -> str:
 
 def table(rows: list[dict], duration: float) -> str:
     lines = ["| subject | seen by | walks | lateral drift m | heel above ground at measured "
-             "strike mm | stance % "
+             "strike mm | swing clearance mm | stance % "
              "(measured) | vertical max diff % R / L | RMSE % BW R / L | r R / L | fore-aft "
-             "RMSE R / L | moments r hip / knee / ankle |", "|" + "---|" * 11]
+             "RMSE R / L | moments r hip / knee / ankle |", "|" + "---|" * 12]
     for r in rows:
         walks = (f"{duration:g} s" if r["status"] == "complete"
                  else f"{r['status']} at {r['walked_s']:.2f} s")
@@ -213,7 +215,8 @@ def table(rows: list[dict], duration: float) -> str:
             if isinstance(moments, dict) else "-"
         lines.append(
             f"| {r['subject']} | {r['seen']} | {walks} | {r['lateral_drift_m']:.2f} | "
-            f"{_cell(r['heel_height_at_measured_strike_mm'], '.1f')} | {r['stance_percent']:.1f} "
+            f"{_cell(r['heel_height_at_measured_strike_mm'], '.1f')} | "
+            f"{_cell(r['swing_clearance_mm'], '.1f')} | {r['stance_percent']:.1f} "
             f"({_cell(r['measured_stance_percent'], '.1f')}) | "
             f"{both('vertical_max_difference_percent', '.1f')} | "
             f"{both('vertical_rmse_percent_bw', '.1f')} | {both('vertical_r', '.3f')} | "

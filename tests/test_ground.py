@@ -10,7 +10,9 @@ from gaitsim.analysis.validation import DEFAULT_PLATES
 from gaitsim.common.physics import GRAVITY
 from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.walking.footprints import contact_heights, heights_along
-from gaitsim.walking.ground import implied_force_harmonics, measured_stance
+from gaitsim.patterns.pattern import GaitPattern
+from gaitsim.walking.ground import (EDGE, ground_report, implied_force_harmonics,
+                                    measured_stance)
 from gaitsim.walking.start import static_penetration
 
 
@@ -49,6 +51,34 @@ def test_the_report_of_the_default_pattern_on_the_default_body(compiled):
     above = -1000 * depth[0, :2].max()
     assert f"at the measured heel strike the heel is {above:.1f} mm above the ground" in \
         format_ground(g)
+
+
+def test_the_swing_clearance_is_the_swing_foots_lowest_point(compiled):
+    """The clearance is the right foot's lowest point at its lowest between EDGE after the
+    measured toe-off and EDGE before the next strike; lowering the whole pattern by 5 mm lowers
+    it by 5 mm at the same instant, and a pattern without gait events has none."""
+    walk = gaitsim.Walk()
+    pattern, heights = walk.pattern, contact_heights(walk.model)
+    g = pattern.provenance["ground"]
+    share = np.linspace(0.0, 1.0, 400, endpoint=False)
+    lowest = heights_along(heights, pattern.value(share * pattern.period))[:, :5].min(axis=1)
+    stance = g["measured_stance_percent"] / 100
+    swing = (share > stance + EDGE) & (share < 1.0 - EDGE)
+    assert g["swing_clearance_mm"] == pytest.approx(1000 * lowest[swing].min(), rel=1e-12)
+    assert g["swing_clearance_percent"] == pytest.approx(100 * share[swing][
+        np.argmin(lowest[swing])])
+    assert 0.0 < g["swing_clearance_mm"] < 1000 * lowest[swing].max()
+    lowered = pattern.coefficients.copy()
+    lowered[2, 0] -= 0.005  # lower_trunk_tz
+    report = ground_report(GaitPattern(pattern.period, lowered, pattern.provenance,
+                                       pattern.residuals), walk.model, heights, 0.01)
+    assert report.swing_clearance_mm == pytest.approx(g["swing_clearance_mm"] - 5.0, abs=1e-9)
+    assert report.swing_clearance_percent == g["swing_clearance_percent"]
+    bare = ground_report(GaitPattern(pattern.period, pattern.coefficients, {},
+                                     pattern.residuals), walk.model, heights, 0.01)
+    assert bare.swing_clearance_mm is None and bare.swing_clearance_percent is None
+    assert (f"in swing the foot passes {g['swing_clearance_mm']:.1f} mm above the ground at "
+            f"{g['swing_clearance_percent']:.0f} % of the stride") in format_ground(g)
 
 
 def test_the_force_a_rigid_bounce_needs_is_its_acceleration(compiled):

@@ -225,6 +225,11 @@ def format_ground(g: dict) -> str:
     if g["at_measured_toe_off_mm"] is not None:
         line += "; at the measured toe-off the toe is " + _depth_words(
             g["at_measured_toe_off_mm"]["toe"])
+    if g.get("swing_clearance_mm") is not None:
+        clearance = g["swing_clearance_mm"]
+        line += (f"; in swing the foot passes {abs(clearance):.1f} mm "
+                 f"{'above' if clearance >= 0 else 'below'} the ground at "
+                 f"{g['swing_clearance_percent']:.0f} % of the stride")
     if g.get("implied_force_harmonics_bw"):
         line += ("; its motion needs both feet's vertical force by harmonic of the step "
                  "frequency " + " ".join(f"{a:.3f}" for a in g["implied_force_harmonics_bw"])

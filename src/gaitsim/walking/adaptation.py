@@ -37,14 +37,13 @@ from gaitsim.body.subject import CONTACT_POINTS
 from gaitsim.common.errors import InputError
 from gaitsim.patterns.pattern import GaitPattern, fourier_targets
 from gaitsim.patterns.symmetry import half_stride_later, left_of, terms
-from gaitsim.walking.ground import depths_at
+from gaitsim.walking.ground import EDGE, depths_at
 
 SAGITTAL = ("hip_flexion_r", "knee_flexion_r", "ankle_dorsiflexion_r")
 CHANGED = SAGITTAL + ("lower_trunk_tz", "lower_trunk_tx")
 SAMPLES = 120      # per stride
 TOUCH = 0.002      # m: how far from the static penetration a foot in stance may be
 SOFTNESS = 0.0005  # m: the smooth minimum's length scale
-EDGE = 0.04        # share of the stride for the force to rise after a strike, fall before a toe-off
 LEG = 0.9          # m: a height change weighs as the angle of this lever (rad = m / LEG)
 HEEL_OFF = 0.5     # share of the stance the heel stays down (foot flat, then heel rise)
 FOREFOOT_ON = 0.2  # share of the stance the forefoot takes to come down
