@@ -5,9 +5,9 @@ force its motion needs from the ground.
 A pattern measured on another person's skeleton drives our rigid foot into the floor or lifts
 it early; these figures say where and by how much (positive depth: below the ground), for the
 right foot (the left one is the same half a stride later).  The swing clearance is the foot's
-lowest point at its lowest through the swing: a pattern whose swing foot passes within a few
-millimetres of the ground, or through it, scuffs and trips a walk whose body sinks into its
-soft contact deeper than the static penetration the pattern is placed at.
+lowest point at its lowest through the swing: how close to the ground, or how far through it,
+the pattern carries the swing foot (a walk's stance foot sinks deeper than the static
+penetration the pattern is placed at, so its swing foot passes lower still).
 """
 
 from __future__ import annotations
@@ -95,23 +95,17 @@ def swing_clearance(lowest: np.ndarray, share: np.ndarray, stance: float
 
 def implied_force_harmonics(pattern: GaitPattern, model: Model) -> list[float]:
     """Step harmonics [body weights] of the vertical force that the pattern's motion needs from
-    the ground on this body (implied_load) over a stride (patterns/symmetry.py).  The measured
-    motion on rigid segments against the same subject's force plates says which of a walk's
+    the ground on this body: Newton's law for its centre of mass, 1 + z_c'' / g, with the
+    pattern's own accelerations, over a stride (patterns/symmetry.py).  The measured motion
+    on rigid segments against the same subject's force plates says which of a walk's
     departures from the plates the pattern brings and which the walk adds (docs/walking.md)."""
-    t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
-    return step_amplitudes(implied_load(pattern, model, t))
-
-
-def implied_load(pattern: GaitPattern, model: Model, t: np.ndarray) -> np.ndarray:
-    """The vertical force [body weights] that the pattern's motion needs from the ground on
-    this body at times t: Newton's law for its centre of mass, 1 + z_c'' / g, with the
-    pattern's own accelerations."""
     q, qdot, qddot = (ca.MX.sym(n, N_Q) for n in ("q", "qdot", "qddot"))
     rise = model.biorbd.CoMddot(*(model.full_pose(v) for v in (q, qdot, qddot))).to_mx()[2]
-    rise_along = ca.Function("com_zddot", [q, qdot, qddot], [rise]).expand().map(len(t))
+    rise_along = ca.Function("com_zddot", [q, qdot, qddot], [rise]).expand().map(SAMPLES)
+    t = np.linspace(0.0, pattern.period, SAMPLES, endpoint=False)
     motion = [np.asarray(f(t), dtype=float).T for f in
               (pattern.value, pattern.velocity, pattern.acceleration)]
-    return 1.0 + np.asarray(rise_along(*motion)).ravel() / GRAVITY
+    return step_amplitudes(1.0 + np.asarray(rise_along(*motion)).ravel() / GRAVITY)
 
 
 def depths_at(pattern: GaitPattern, heights: ca.Function, share: float) -> dict[str, float]:
