@@ -23,13 +23,13 @@ import json
 import gaitsim
 from gaitsim.body.skeleton import index
 from gaitsim.patterns.pattern import GaitPattern
+from validity import SAGITTAL as SAGITTAL_JOINTS
 from validity import SUBJECTS, fitted_body
 
-LEGS = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion", "hip_adduction", "hip_rotation")
 SAGITTAL = ("lower_trunk_pitch", "trunk_flexion") + tuple(
-    f"{joint}_{side}" for joint in LEGS[:3] for side in "rl")
+    f"{joint}_{side}" for joint in SAGITTAL_JOINTS for side in "rl")
 ROWS = SAGITTAL + ("lower_trunk_ty", "lower_trunk_roll", "lower_trunk_yaw") + tuple(
-    f"{joint}_{side}" for joint in LEGS[3:] for side in "rl")
+    f"{joint}_{side}" for joint in ("hip_adduction", "hip_rotation") for side in "rl")
 OTHERS = tuple(r for r in ROWS if r not in SAGITTAL)
 
 
@@ -42,10 +42,11 @@ def exchanged(host: GaitPattern, donor: GaitPattern, rows: tuple[str, ...]) -> G
     return GaitPattern(host.period, coefficients, host.provenance, host.residuals)
 
 
-def walked(pattern: GaitPattern, height: float, mass: float, duration: float) -> float | None:
-    """How long the pattern walks on that body: None for the whole duration, else when it
-    falls [s]."""
-    result = gaitsim.Walk(pattern=pattern, height=height, mass=mass).run(duration)
+def walked(pattern: GaitPattern, height: float, mass: float, duration: float,
+           params=None) -> float | None:
+    """How long the pattern walks on that body (params: the reference body's parameters; None:
+    the foot's default walk): None for the whole duration, else when it falls [s]."""
+    result = gaitsim.Walk(pattern=pattern, params=params, height=height, mass=mass).run(duration)
     return None if result.status == "complete" else float(result.t[-1])
 
 

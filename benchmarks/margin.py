@@ -20,19 +20,18 @@ import json
 
 import numpy as np
 
-import gaitsim
 from gaitsim.body.skeleton import index
 from gaitsim.control.tuned import read_gains
 from gaitsim.patterns.pattern import GaitPattern
 from gaitsim.patterns.symmetry import half_stride_later, left_of, terms
 from gaitsim.walking.gains import walk_parameters
+from exchange import SAGITTAL, walked
 from validity import SUBJECTS, fitted_body
 
 HARMONICS = 4  # the stride's harmonics a change may have
-GROUPS = {"sagittal": ("lower_trunk_pitch", "trunk_flexion", "hip_flexion_r", "knee_flexion_r",
-                       "ankle_dorsiflexion_r"),
-          "lower trunk pitch": ("lower_trunk_pitch",),
-          "legs' flexion": ("hip_flexion_r", "knee_flexion_r", "ankle_dorsiflexion_r")}
+RIGHT = tuple(r for r in SAGITTAL if not r.endswith("_l"))  # a right row brings its left twin
+GROUPS = {"sagittal": RIGHT, "lower trunk pitch": ("lower_trunk_pitch",),
+          "legs' flexion": tuple(r for r in RIGHT if r.endswith("_r"))}
 
 
 def perturbed(pattern: GaitPattern, rows: tuple[str, ...], sigma_deg: float,
@@ -53,17 +52,12 @@ def perturbed(pattern: GaitPattern, rows: tuple[str, ...], sigma_deg: float,
     return GaitPattern(pattern.period, coefficients, pattern.provenance, pattern.residuals)
 
 
-def held(trial, params, sigma_deg: float, rows: tuple[str, ...], seeds: int,
-         duration: float) -> list[float | None]:
-    """Each seed's walk: None for the whole duration, else when it falls [s]."""
-    fitted, height = fitted_body(trial)
-    out = []
-    for seed in range(seeds):
-        walk = gaitsim.Walk(pattern=perturbed(fitted.pattern, rows, sigma_deg, seed),
-                            params=params, height=height, mass=trial.mass)
-        result = walk.run(duration)
-        out.append(None if result.status == "complete" else float(result.t[-1]))
-    return out
+def held(pattern: GaitPattern, height: float, mass: float, params, sigma_deg: float,
+         rows: tuple[str, ...], seeds: int, duration: float) -> list[float | None]:
+    """Each seed's walk of the changed pattern on that body (exchange.walked): None for the
+    whole duration, else when it falls [s]."""
+    return [walked(perturbed(pattern, rows, sigma_deg, seed), height, mass, duration, params)
+            for seed in range(seeds)]
 
 
 def main() -> None:
@@ -80,10 +74,12 @@ def main() -> None:
     args = parser.parse_args()
     trial = next(t for t in SUBJECTS if t.name.startswith(args.trial))
     params = walk_parameters(read_gains(args.gains)[0]) if args.gains else None
+    fitted, height = fitted_body(trial)  # once: every cell walks the same fitted trial
     rows = []
     for sigma in (float(s) for s in args.sigma.split(",")):
         for group, names in GROUPS.items():
-            falls = held(trial, params, sigma, names, args.seeds, args.duration)
+            falls = held(fitted.pattern, height, trial.mass, params, sigma, names, args.seeds,
+                         args.duration)
             rows.append({"sigma_deg": sigma, "rows": group, "falls_s": falls})
             print(f"{sigma:g} deg, {group}: done", flush=True)
     print(f"| RMS change deg | rows | walk {args.duration:g} s | the others fall at s |\n"
